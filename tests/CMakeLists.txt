@@ -54,17 +54,22 @@ foreach(_src ${_awj_cf})
 endforeach()
 
 # ---- link test: every public header, from two translation units ----
-file(GLOB_RECURSE _awj_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/*.hpp)
-set(_inc "")
-foreach(_h ${_awj_headers})
-  string(APPEND _inc "#include <${_h}>\n")
-endforeach()
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link/tu_a.cpp CONTENT "${_inc}int awj_link_tu_a() { return 1; }\n")
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link/tu_b.cpp CONTENT "${_inc}int awj_link_tu_b() { return 2; }\n")
-add_executable(test_link_all_headers link/main.cpp ${CMAKE_CURRENT_BINARY_DIR}/link/tu_a.cpp ${CMAKE_CURRENT_BINARY_DIR}/link/tu_b.cpp)
-target_link_libraries(test_link_all_headers PRIVATE awj_project_options)
-add_test(NAME "link: all public headers from two translation units" COMMAND test_link_all_headers)
-set_tests_properties("link: all public headers from two translation units" PROPERTIES LABELS package)
+# Off in the sanitizer build (AWJ_BUILD_LINK_TEST=OFF): it checks only that the headers link, which the
+# Release suite already shows, and costs two all-header translation units.
+option(AWJ_BUILD_LINK_TEST "Build the all-headers link test" ON)
+if(AWJ_BUILD_LINK_TEST)
+  file(GLOB_RECURSE _awj_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/*.hpp)
+  set(_inc "")
+  foreach(_h ${_awj_headers})
+    string(APPEND _inc "#include <${_h}>\n")
+  endforeach()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link/tu_a.cpp CONTENT "${_inc}int awj_link_tu_a() { return 1; }\n")
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link/tu_b.cpp CONTENT "${_inc}int awj_link_tu_b() { return 2; }\n")
+  add_executable(test_link_all_headers link/main.cpp ${CMAKE_CURRENT_BINARY_DIR}/link/tu_a.cpp ${CMAKE_CURRENT_BINARY_DIR}/link/tu_b.cpp)
+  target_link_libraries(test_link_all_headers PRIVATE awj_project_options)
+  add_test(NAME "link: all public headers from two translation units" COMMAND test_link_all_headers)
+  set_tests_properties("link: all public headers from two translation units" PROPERTIES LABELS package)
+endif()
 
 # ---- package tests ----
 add_test(NAME "package: find_package against the installed tree"
