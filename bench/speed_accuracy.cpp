@@ -15,8 +15,8 @@
 //   tube_ode     : the focusing-tube ODE (reduced mixing model): relative error of the grain exit
 //                  speed against a tight-tolerance run, per tolerance of the adaptive stepper
 //   dam_break, poiseuille (speed_accuracy_cases/sph.cpp), taylor_bar_length / taylor_bar_foot
-//   (fem.cpp), nozzle_grain_exit / nozzle_water_exit / nozzle_grain_vs_finest (nozzle.cpp): see
-//   those files.
+//   (fem.cpp), kerf_fem_removal and the kerf chart's FEM point (fem.cpp), nozzle_grain_exit / nozzle_water_exit / nozzle_grain_vs_finest (nozzle.cpp): see
+//   those files; nozzle_window_water (nozzle.cpp) too.
 // The stability map (speed_accuracy_cases/stability.cpp and fem.cpp) goes to stability.csv
 // (method, case, parameter, value, variant, verdict, quantity, detail, steps) and
 // scripts/plot_stability.py draws stability_map.png.
@@ -149,9 +149,10 @@ int main(int argc, char** argv) try {
       const auto cells = static_cast<long long>(r.kerf.y_m.size());
       t.row_text({"kerf", "height field (ParabolicProfile)", io::csv_table::format(c) + " um", io::csv_table::format(wall),
                   std::to_string(cells), io::csv_table::format(std::abs(r.kerf.max_depth_m - study_depth_m) / study_depth_m),
-                  "relative depth error vs study (200 MPa, 0.12 kg/min)"});
+                  "relative depth error vs study (200 MPa; 0.12 kg/min)"});
       std::fprintf(stderr, "[speed_accuracy] kerf %g um: %.2f s\n", c, wall);
     }
+    sa::kerf_fem_rows(t, quick);
   }
 
   if (want("poiseuille")) sa::poiseuille_case(t, quick);

@@ -13,7 +13,9 @@ TOL = {"hertz_impact": 0.01, "tube_ode": 1e-6, "kerf": 0.20,
        "dam_break": 0.3,                                      # Z units: ~10 % of Z over the points
        "taylor_bar_length": 0.02, "taylor_bar_foot": 0.05,    # the Taylor-bar test's bounds
        "nozzle_grain_exit": 0.05, "nozzle_water_exit": 0.05,  # 5 % of the study's speeds
-       "nozzle_grain_vs_finest": 0.01}                        # 1 % of the finest one-way run
+       "nozzle_grain_vs_finest": 0.01,                        # 1 % of the finest one-way run
+       "nozzle_window_water": 0.01,                           # SPH free jet: 1 % of its 600 m/s
+       "kerf_fem_removal": 0.5}                               # FEM removal within a factor 1.5-2 of the law
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 out = sys.argv[2]

@@ -38,6 +38,7 @@ inline void note(const char* what, double wall_s) { std::fprintf(stderr, "[speed
 void dam_break_case(awj::io::csv_table& t, bool quick);
 void poiseuille_case(awj::io::csv_table& t, bool quick);
 void taylor_bar_rows(awj::io::csv_table& t, bool quick);
+void kerf_fem_rows(awj::io::csv_table& t, bool quick);
 void nozzle_mixing_case(awj::io::csv_table& t, bool quick, const std::string& scratch_dir);
 
 // stability map (table s: method, case, parameter, value, variant, verdict, quantity, detail, steps)

@@ -11,8 +11,22 @@
 //                (the test "fem: a rigid sphere bouncing ..."), sphere radius 0.1-0.8 mm, with
 //                hourglass control off (viscous kappa 0), viscous (kappa 0.1) and stiffness
 //                (kappa 0.05), at the default hourglass check (10 % of the peak internal energy).
+//   kerf_fem   : the resolved FEM point of the kerf chart. A small C45 block (fem/plate_stream.hpp:
+//                Johnson-Cook, Mie-Gruneisen, JC damage erodes elements at D = 1, non-reflecting
+//                sides and bottom) under a stream of mesh-80 grains at the kerf case's impact speed,
+//                normal to the surface, landing within a 0.12 mm patch (the bottom of the kerf under
+//                the jet axis, where the height-field model's first impacts are normal). Measured:
+//                eroded volume per grain. At normal incidence the kerf law (RepeatedImpacts<
+//                FinnieBitter>) removes Bitter's m v^2 / (2 eps) per grain (Finnie's term is zero),
+//                so the FEM gives eps_FEM = m v^2 / (2 Q_FEM); the height-field kerf is then cut
+//                with eps_FEM in place of eps = p (cutting term and beta unchanged) and its depth is
+//                compared with the study's (row "kerf"); row "kerf_fem_removal" is the FEM removal
+//                per grain against the law's. Not a resolved kerf: a kerf pass is ~1e5 grains on the
+//                centreline over a 15 mm deep, sloping front (docs/speed-accuracy.md gives the cost).
 #include <awj/fem.hpp>
+#include <awj/fem/plate_stream.hpp>
 #include <awj/fem/taylor_bar.hpp>
+#include <awj/models/kerf_case.hpp>
 #include <cmath>
 
 #include "cases.hpp"
@@ -104,6 +118,59 @@ void fem_stability(io::csv_table& s, bool quick) {
     row("hourglass off (viscous kappa 0)", sphere_on_block(R, FlanaganBelytschkoViscous(0.0)));
     row("viscous hourglass kappa 0.1", sphere_on_block(R, FlanaganBelytschkoViscous(0.1)));
     row("stiffness hourglass kappa 0.05", sphere_on_block(R, FlanaganBelytschkoStiffness(0.05)));
+  }
+}
+
+void kerf_fem_rows(io::csv_table& t, bool quick) {
+  // the kerf chart's predicted point: 200 MPa, 0.12 kg/min, 80 mm/min, 3 mm (study: 15.198 mm)
+  models::kerf_process p;
+  p.pressure_Pa = units::MPa(200);
+  p.abrasive_mass_flow_kg_s = units::kg_per_min(0.12);
+  const double study_depth_m = units::mm(15.198), kerf_cell_m = units::um(40);
+  const models::kerf_case_result base = models::run_kerf_case(p, kerf_cell_m);
+  const double v = base.tube.exit_grain_speed_m_s;
+  struct res {
+    double core_um;
+    index_t nz, grains;
+  };
+  const std::vector<res> meshes = quick ? std::vector<res>{{20, 8, 4}} : std::vector<res>{{20, 8, 8}, {10, 12, 4}};
+  for (const auto& m : meshes) {
+    plate_stream_case c;
+    c.width_m = 0.6e-3;
+    c.thickness_m = 0.3e-3;
+    c.footprint_diameter_m = 0.12e-3;
+    c.core_width_m = 0.36e-3;  // footprint + a grain diameter: every contact in the uniform core
+    c.core_element_m = m.core_um * 1e-6;
+    c.n_outer = 4;
+    c.nz = m.nz;
+    c.grain_speed_m_s = v;
+    const double R = 0.5 * c.grain_diameter_m, mg = c.grain_density_kg_m3 * 4.0 / 3.0 * units::pi * R * R * R;
+    c.mass_flow_kg_s = mg / 1e-6;  // one grain per us: each contact (< 1 us) is over before the next grain
+    c.end_time_s = static_cast<double>(m.grains) * 1e-6;
+    c.hourglass_limit = 0.3;  // as the single-grain runs at 600 m/s (docs/validation.md); reported below
+    plate_stream_result r;
+    const double wall_fem = median_wall_s(1, [&] { r = run_plate_stream(c); });
+    const double q_fem = r.grains_hit > 0 ? r.eroded_volume_m3 / static_cast<double>(r.grains_hit) : NAN;
+    const double q_law = p.erosion.volume_removed(mg, v, units::pi / 2);  // = mg v^2 / (2 eps)
+    const std::string res_text = fmt(m.core_um) + " um core " + std::to_string(r.grains_hit) + " grains";  // no comma: a CSV field
+    const std::string work = std::to_string(static_cast<long long>(r.elements) * static_cast<long long>(r.steps));
+    t.row_text({"kerf_fem_removal", "FEM C45 block under a grain stream (eroded volume / grain)", res_text, fmt(wall_fem), work,
+                fmt(std::abs(q_fem / q_law - 1)),
+                "relative difference of the removal per grain vs the kerf law at normal incidence (" + fmt(v) + " m/s; FEM " + fmt(q_fem * 1e18) +
+                    " um3; law " + fmt(q_law * 1e18) + " um3; " + r.status + ")"});
+    std::fprintf(stderr, "[speed_accuracy] kerf_fem %s: %.1f s, %lld elements, %lld steps, removal %.4g um3/grain (law %.4g), status %s, peak hourglass %.3f\n",
+                 res_text.c_str(), wall_fem, static_cast<long long>(r.elements), static_cast<long long>(r.steps), q_fem * 1e18, q_law * 1e18,
+                 r.status.c_str(), r.peak_hourglass_to_internal);
+    if (!(q_fem > 0)) continue;  // nothing eroded: no eps to put into the kerf model
+    models::kerf_process pf = p;
+    pf.erosion = models::FinnieBitter(models::FinnieBitter::c45_flow_stress_Pa, mg * v * v / (2 * q_fem));
+    models::kerf_case_result k;
+    const double wall_kerf = median_wall_s(1, [&] { k = models::run_kerf_case(pf, kerf_cell_m); });
+    t.row_text({"kerf", "height field with eps from the FEM removal", res_text, fmt(wall_fem + wall_kerf), work,
+                fmt(std::abs(k.kerf.max_depth_m - study_depth_m) / study_depth_m),
+                "relative depth error vs study (200 MPa; 0.12 kg/min)"});
+    std::fprintf(stderr, "[speed_accuracy] kerf with eps_FEM = %.4g Pa (eps = p = %.4g): depth %.3f mm (eps = p: %.3f mm; study 15.198)\n",
+                 mg * v * v / (2 * q_fem), models::FinnieBitter::c45_flow_stress_Pa, k.kerf.max_depth_m * 1e3, base.kerf.max_depth_m * 1e3);
   }
 }
 
