@@ -28,12 +28,14 @@ struct dem_impact {
     o.rayleigh_fraction = 1.0;
     return o;
   }
-  dem_impact()
+  // f: the step the grain is placed for (it touches within the first step, 0.3 of a step's travel
+  // away from the wall, as in the map)
+  explicit dem_impact(double f = 0.2)
       : s(dem::HertzMindlin(garnet, garnet, 1.0, 0.0), dem::HertzMindlin(garnet, wc, 1.0, 0.0), dem::NoRolling{}, opts()) {
     const double m = 4.0 / 3.0 * units::pi * R * R * R * rho;
     tc = dem::HertzMindlin(garnet, wc, 1.0, 0.0).contact_time_s(R, m, v0);
     s.add_wall(dem::PlaneWall(vec3::Zero(), vec3(0, 0, 1)));
-    s.add_grain(vec3(0, 0, R + 0.3 * v0 * 0.2 * tc), vec3(0, 0, -v0), R, rho);
+    s.add_grain(vec3(0, 0, R + 0.3 * v0 * f * tc), vec3(0, 0, -v0), R, rho);
   }
 };
 
@@ -118,6 +120,25 @@ TEST_CASE("stability: DEM an elastic 300 m/s impact at dt = 0.2 contact times re
   MESSAGE("restitution at dt = 0.2 tc: " << e);
   CHECK(e > 0.98);
   CHECK(e < 1.02);
+}
+
+TEST_CASE("stability: DEM at dt = 0.45 contact times inside the bound no detector fires and the rebound is wrong (the silent corner)") {
+  // the map's row "0.742 at 0.45: inside the bound the answer degrades without any detector
+  // firing": 0.45 tc is below the bound (0.496 tc, the Rayleigh time), the run ends without
+  // instability_error, and the elastic grain (exact restitution 1) keeps less than 90 % of its
+  // speed. This fails if a detector starts to fire here (then the map and docs/stability.md must
+  // say so) or if the step stops degrading the answer (then the row's warning is wrong).
+  dem_impact d(0.45);
+  REQUIRE(0.45 * d.tc < d.s.stable_dt());
+  CHECK_NOTHROW([&] {
+    for (int k = 0; k < 200 && d.s.velocities()[0].z() < 0.5 * d.v0; ++k) d.s.step(0.45 * d.tc);
+    for (int k = 0; k < 5; ++k) d.s.step(0.45 * d.tc);
+  }());
+  const double e = d.s.velocities()[0].z() / d.v0;
+  MESSAGE("restitution at dt = 0.45 tc: " << e);
+  CHECK(e > 0);     // it did rebound: the run is not stuck in the wall
+  CHECK(e < 0.9);   // the map measured 0.742
+  CHECK(d.s.positions()[0].z() > d.R);  // out of contact at the end
 }
 
 TEST_CASE("stability: FEM a step above the transit limit raises instability_error naming the time step") {
