@@ -15,7 +15,8 @@
 //   The owner evaluates the contact, adds its side and stores the other side per contact; a second
 //   pass gathers those per grain (reverse lists): no atomics, every sum in a fixed order, results
 //   independent of the thread count. Hertz-Mindlin without rolling resistance runs an AVX-512 loop
-//   (eight contacts per instruction, contact/hertz_mindlin_avx512.hpp) when the CPU has it.
+//   (eight contacts per instruction over blocks of simd_block owners, contact/hertz_mindlin_avx512.hpp)
+//   when the CPU has it; each owner then sums its contacts' outputs in list order.
 // - Contact history per contact (the owner's view), aligned with the half lists; on a rebuild it
 //   is carried over by grain ids (so it survives list rebuilds and any reordering of the store),
 //   zeroed when a contact opens, kept only while the grains touch. The laws rotate it into the
@@ -58,6 +59,9 @@ namespace awj::dem {
 inline constexpr int max_wall_contacts = 4;
 /// Loops over fewer grains run serially (a parallel region costs more than it saves there).
 inline constexpr index_t parallel_min_grains = 1024;
+/// Grains per block of the vector contact loop (their contacts' outputs stay in cache for the
+/// owners' sums).
+inline constexpr index_t simd_block = 64;
 
 namespace grain_field {
 struct angular_velocity { using type = vec3; static constexpr const char* name = "angular_velocity"; };
@@ -296,82 +300,101 @@ class Solver {
     const bool simd = simd_capable && opt_.use_simd && detail::dem_cpu_has_avx512();
     detail::hm_batch_input batch{};
     if constexpr (simd_capable) {
-      batch = {reinterpret_cast<const double*>(pk), nb, reinterpret_cast<double*>(hist), touch, reinterpret_cast<double*>(cf_out),
+      batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch, reinterpret_cast<double*>(cf_out),
                reinterpret_cast<double*>(cc_out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
                dt_s, max_frac, law_.kernel()};
     }
+#else
+    constexpr bool simd = false;
 #endif
+    const index_t blocks = (n + simd_block - 1) / simd_block;
 #pragma omp parallel if (n >= parallel_min_grains)
     {
 #pragma omp for schedule(static)
       for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+      if (simd) {
+        // the vector loop over the contacts of a block of grains (lanes filled across owners),
+        // then each owner's sums over its contacts in list order, and its walls
 #pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-      for (index_t i = 0; i < n; ++i) {
-        const packed_grain gi = pk[i];
-        const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
-        const real ri = gi.r, mi = gi.m;
-        vec3 fi = vec3::Zero(), ti = vec3::Zero();
-        bool too_deep = false;
-        bool scalar = true;
+        for (index_t blk = 0; blk < blocks; ++blk) {
+          const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
 #if AWJ_DEM_AVX512
-        if constexpr (simd_capable) {
-          if (simd) {
-            too_deep = detail::hm_grain_avx512(batch, i, off[i], off[i + 1], fi.data(), ti.data());
-            scalar = false;
-          }
-        }
+          if constexpr (simd_capable) bad = std::min(bad, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
 #endif
-        for (index_t k = off[i]; scalar && k < off[i + 1]; ++k) {
-          const packed_grain& gj = pk[nb[k]];
-          vec3 d = xi - gj.x;
-          img.apply(d);
-          const real rj = gj.r, rs = ri + rj;
-          const real r2 = d.squaredNorm();
-          if (r2 >= rs * rs) {
-            touch[k] = 0;
-            cf_out[k] = vec3::Zero();
-            cc_out[k] = vec3::Zero();
-            if constexpr (rolling) cm_out[k] = vec3::Zero();
-            continue;
-          }
-          if (!touch[k]) {
-            hist[k] = contact_history{};
-            touch[k] = 1;
-          }
-          const real dist = std::sqrt(r2);
-          const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
-          const real overlap = rs - dist;
-          if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
-          const real mj = gj.m, ms = mi + mj;
-          const real inv = 1 / (rs * ms);  // one division for R* and m*
-          contact_state c{overlap,
-                          nrm,
-                          vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
-                          wi - gj.w,
-                          ri * rj * ms * inv,
-                          mi * mj * rs * inv,
-                          0,
-                          dt_s};
-          if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
-          const contact_force cf = law_.force(c, hist[k].law);
-          const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
-          fi += cf.force_N;
-          ti -= ri * lever;
-          cf_out[k] = cf.force_N;
-          cc_out[k] = lever;
-          if constexpr (rolling) {
-            const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
-            ti += m;
-            cm_out[k] = m;
+          for (index_t i = ib; i < ie; ++i) {
+            vec3 fi = vec3::Zero(), li = vec3::Zero();
+            for (index_t k = off[i]; k < off[i + 1]; ++k) {
+              fi += cf_out[k];
+              li += cc_out[k];
+            }
+            vec3 ti = -pk[i].r * li;
+            bool too_deep = false;
+            if (walls) impacts += wall_forces(i, pk[i].x, pk[i].v, pk[i].w, pk[i].r, pk[i].m, dt_s, slots[i], fi, ti, too_deep);
+            f[i] = fi;
+            tq[i] = ti;
+            if (too_deep) bad = std::min(bad, i);
           }
         }
-        if (walls) {
-          const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
-          impacts += nimp;
+      } else {
+#pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
+        for (index_t i = 0; i < n; ++i) {
+          const packed_grain gi = pk[i];
+          const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
+          const real ri = gi.r, mi = gi.m;
+          vec3 fi = vec3::Zero(), ti = vec3::Zero();
+          bool too_deep = false;
+          for (index_t k = off[i]; k < off[i + 1]; ++k) {
+            const packed_grain& gj = pk[nb[k]];
+            vec3 d = xi - gj.x;
+            img.apply(d);
+            const real rj = gj.r, rs = ri + rj;
+            const real r2 = d.squaredNorm();
+            if (r2 >= rs * rs) {
+              touch[k] = 0;
+              cf_out[k] = vec3::Zero();
+              cc_out[k] = vec3::Zero();
+              if constexpr (rolling) cm_out[k] = vec3::Zero();
+              continue;
+            }
+            if (!touch[k]) {
+              hist[k] = contact_history{};
+              touch[k] = 1;
+            }
+            const real dist = std::sqrt(r2);
+            const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
+            const real overlap = rs - dist;
+            if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
+            const real mj = gj.m, ms = mi + mj;
+            const real inv = 1 / (rs * ms);  // one division for R* and m*
+            contact_state c{overlap,
+                            nrm,
+                            vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
+                            wi - gj.w,
+                            ri * rj * ms * inv,
+                            mi * mj * rs * inv,
+                            0,
+                            dt_s};
+            if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
+            const contact_force cf = law_.force(c, hist[k].law);
+            const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
+            fi += cf.force_N;
+            ti -= ri * lever;
+            cf_out[k] = cf.force_N;
+            cc_out[k] = lever;
+            if constexpr (rolling) {
+              const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
+              ti += m;
+              cm_out[k] = m;
+            }
+          }
+          if (walls) {
+            const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
+            impacts += nimp;
+          }
+          f[i] = fi;
+          tq[i] = ti;
+          if (too_deep) bad = std::min(bad, i);
         }
-        f[i] = fi;
-        tq[i] = ti;
-        if (too_deep) bad = std::min(bad, i);
       }
       // the other side of each contact, gathered per grain in reverse-list order
 #pragma omp for schedule(static)
@@ -690,12 +713,14 @@ class Solver {
     for (std::size_t i = 0; i < n; ++i) roff_[i + 1] += roff_[i];
     rk_.resize(p);
     rown_.resize(p);
+    hown_.resize(p);
     rfill_.assign(roff_.begin(), roff_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       for (index_t k = hoff_[i]; k < hoff_[i + 1]; ++k) {
         const std::size_t q = static_cast<std::size_t>(rfill_[static_cast<std::size_t>(hnb_[static_cast<std::size_t>(k)])]++);
         rk_[q] = k;
         rown_[q] = static_cast<index_t>(i);
+        hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
       }
     cforce_.resize(p);
     ccross_.resize(p);
@@ -818,6 +843,7 @@ class Solver {
   neighbour::CSR lists_;                       // full lists from the search (scratch)
   std::vector<index_t> hoff_, hnb_;            // half lists (owner = lower id)
   std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
+  std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
   std::vector<packed_grain> packed_;
   std::vector<vec3> cforce_, ccross_, croll_;  // per contact: F on the owner, n x F, rolling torque
   std::vector<index_t> id_index_;

@@ -1,5 +1,5 @@
-// awj/dem/contact/hertz_mindlin_avx512.hpp: the Hertz-Mindlin contact loop of one grain, eight
-// contacts per instruction (AVX-512F), for the solver's half lists.
+// awj/dem/contact/hertz_mindlin_avx512.hpp: the Hertz-Mindlin contact loop over the solver's half
+// lists, eight contacts per instruction (AVX-512F).
 //
 // The same arithmetic as HertzMindlin::force() and the solver's scalar loop (see there for the
 // model and its sources), lane by lane: minimum image, touch test, normal, R* and m*, relative
@@ -11,13 +11,19 @@
 // "dem: the AVX-512 contact loop agrees with the scalar one" checks it. Selected at run time
 // (__builtin_cpu_supports), so the library still builds without -march.
 //
-// Data: grain state packed 12 doubles per grain (x, r, v, m, w, pad), gathered by neighbour
-// index; the tangential spring, the force on the owner and n x F stored 3 doubles per contact
-// (array of structures), loaded and stored as three 8-double vectors and (de)interleaved with
-// two-source permutes.
+// Flat loop (session 3): the lanes run over consecutive half-list contacts whatever their owner
+// (full batches: the bed's 6 contacts per owner filled 6 of 8 lanes in the per-grain loop), and
+// both grains of each lane are read as eight 96-byte records transposed in registers
+// (load_grains8) instead of 22 gathers: on the Zen 4 machine of docs/performance.md the gathers
+// were half of the loop's time. The owners' sums are the solver's (in contact order).
+//
+// Data: grain state packed 12 doubles per grain (x, r, v, m, w, pad); the tangential spring, the
+// force on the owner and n x F stored 3 doubles per contact (array of structures), loaded and
+// stored as three 8-double vectors and (de)interleaved with two-source permutes.
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "../../core/types.hpp"
 #include "hertz_mindlin.hpp"
@@ -36,6 +42,7 @@ namespace awj::dem::detail {
 struct hm_batch_input {
   const double* packed;    ///< 12 doubles per grain: x(3), r, v(3), m, w(3), pad
   const index_t* nb;       ///< half-list neighbours
+  const index_t* own;      ///< owner (grain index) of each half-list contact
   double* hist;            ///< tangential spring, 3 doubles per contact
   char* touch;             ///< 1 while the contact is closed
   double* force_out;       ///< force on the owner, 3 doubles per contact
@@ -62,12 +69,6 @@ inline bool dem_cpu_has_avx512() noexcept {
 [[gnu::always_inline]] AWJ_DEM_AVX512_TARGET inline __m512d sqrt8(__m512d a) noexcept { return _mm512_maskz_sqrt_pd(0xFF, a); }
 [[gnu::always_inline]] AWJ_DEM_AVX512_TARGET inline __m512d min8(__m512d a, __m512d c) noexcept { return _mm512_maskz_min_pd(0xFF, a, c); }
 [[gnu::always_inline]] AWJ_DEM_AVX512_TARGET inline __m512d max8(__m512d a, __m512d c) noexcept { return _mm512_maskz_max_pd(0xFF, a, c); }
-
-[[gnu::always_inline]] AWJ_DEM_AVX512_TARGET inline double hsum8(__m512d a) noexcept {
-  alignas(64) double b[8];
-  _mm512_store_pd(b, a);
-  return ((b[0] + b[1]) + (b[2] + b[3])) + ((b[4] + b[5]) + (b[6] + b[7]));
-}
 
 /// Loads 8 vec3 (24 doubles from p, the first 3*cnt valid) as x, y, z vectors.
 AWJ_DEM_AVX512_TARGET inline void load_aos3(const double* p, int cnt, __m512d& x, __m512d& y, __m512d& z) noexcept {
@@ -101,16 +102,63 @@ AWJ_DEM_AVX512_TARGET inline void store_aos3(double* p, int cnt, __m512d x, __m5
   _mm512_mask_storeu_pd(p + 16, mc, c);
 }
 
-/// Contacts [b, e) of grain i (the owner). Adds the force to f[3] and the lever torque -r_i n x F
-/// to t[3]; returns true when a contact is deeper than max_frac of the smaller radius.
-AWJ_DEM_AVX512_TARGET inline bool hm_grain_avx512(const hm_batch_input& in, index_t i, index_t b, index_t e, double* f,
-                                                   double* t) noexcept {
-  const double* gi = in.packed + 12 * i;
-  const __m512d xi0 = _mm512_set1_pd(gi[0]), xi1 = _mm512_set1_pd(gi[1]), xi2 = _mm512_set1_pd(gi[2]);
-  const __m512d ri = _mm512_set1_pd(gi[3]);
-  const __m512d vi0 = _mm512_set1_pd(gi[4]), vi1 = _mm512_set1_pd(gi[5]), vi2 = _mm512_set1_pd(gi[6]);
-  const __m512d mi = _mm512_set1_pd(gi[7]);
-  const __m512d wi0 = _mm512_set1_pd(gi[8]), wi1 = _mm512_set1_pd(gi[9]), wi2 = _mm512_set1_pd(gi[10]);
+/// The state of eight grains (packed records of 12 doubles: x(3), r, v(3), m, w(3), pad) at
+/// indices g[0..7], transposed to one vector per field: eight record loads and a 3-stage 8 x 8
+/// transpose (plus a 4-wide one for w) instead of eleven gathers (a gather of eight doubles costs
+/// about as much as the whole transpose on the machines measured, docs/performance.md).
+struct grains8 {
+  __m512d x0, x1, x2, r, v0, v1, v2, m, w0, w1, w2;
+};
+AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::int64_t* g) noexcept {
+  const __m512d A0 = _mm512_loadu_pd(P + 12 * g[0]), A1 = _mm512_loadu_pd(P + 12 * g[1]);
+  const __m512d A2 = _mm512_loadu_pd(P + 12 * g[2]), A3 = _mm512_loadu_pd(P + 12 * g[3]);
+  const __m512d A4 = _mm512_loadu_pd(P + 12 * g[4]), A5 = _mm512_loadu_pd(P + 12 * g[5]);
+  const __m512d A6 = _mm512_loadu_pd(P + 12 * g[6]), A7 = _mm512_loadu_pd(P + 12 * g[7]);
+  // stage 1: pairs of records, even and odd fields
+  const __m512d t0 = _mm512_maskz_unpacklo_pd(0xFF, A0, A1), t1 = _mm512_maskz_unpackhi_pd(0xFF, A0, A1);
+  const __m512d t2 = _mm512_maskz_unpacklo_pd(0xFF, A2, A3), t3 = _mm512_maskz_unpackhi_pd(0xFF, A2, A3);
+  const __m512d t4 = _mm512_maskz_unpacklo_pd(0xFF, A4, A5), t5 = _mm512_maskz_unpackhi_pd(0xFF, A4, A5);
+  const __m512d t6 = _mm512_maskz_unpacklo_pd(0xFF, A6, A7), t7 = _mm512_maskz_unpackhi_pd(0xFF, A6, A7);
+  // stage 2: 128-bit lanes {0, 2} and {1, 3} of two pairs
+  const __m512d u0 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0x88), u1 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0xDD);
+  const __m512d u2 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0x88), u3 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0xDD);
+  const __m512d u4 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0x88), u5 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0xDD);
+  const __m512d u6 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0x88), u7 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0xDD);
+  grains8 o;
+  o.x0 = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0x88);  // field 0 of records 0..7
+  o.v0 = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0xDD);  // field 4
+  o.x2 = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0x88);  // field 2
+  o.v2 = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0xDD);  // field 6
+  o.x1 = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0x88);  // field 1
+  o.v1 = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0xDD);  // field 5
+  o.r = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0x88);   // field 3
+  o.m = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0xDD);   // field 7
+  // w: fields 8..10, four doubles per record (w and the pad)
+  const __m512d B04 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[0] + 8)), _mm256_loadu_pd(P + 12 * g[4] + 8), 1);
+  const __m512d B15 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[1] + 8)), _mm256_loadu_pd(P + 12 * g[5] + 8), 1);
+  const __m512d B26 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[2] + 8)), _mm256_loadu_pd(P + 12 * g[6] + 8), 1);
+  const __m512d B37 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[3] + 8)), _mm256_loadu_pd(P + 12 * g[7] + 8), 1);
+  const __m512d lo1 = _mm512_maskz_unpacklo_pd(0xFF, B04, B15), hi1 = _mm512_maskz_unpackhi_pd(0xFF, B04, B15);
+  const __m512d lo2 = _mm512_maskz_unpacklo_pd(0xFF, B26, B37), hi2 = _mm512_maskz_unpackhi_pd(0xFF, B26, B37);
+  alignas(64) static constexpr std::int64_t even[8] = {0, 1, 8, 9, 4, 5, 12, 13}, odd[8] = {2, 3, 10, 11, 6, 7, 14, 15};
+  const __m512i ie = _mm512_load_si512(even), io = _mm512_load_si512(odd);
+  o.w0 = _mm512_permutex2var_pd(lo1, ie, lo2);
+  o.w2 = _mm512_permutex2var_pd(lo1, io, lo2);
+  o.w1 = _mm512_permutex2var_pd(hi1, ie, hi2);
+  return o;
+}
+
+/// Contacts [b, e) of the half lists, any owners (flat: lanes are filled across grains), U
+/// batches of eight per iteration written phase by phase (U batches' gathers issue before any of
+/// their arithmetic, so their memory latencies and their sqrt/div chains overlap instead of
+/// following one another). Stores per contact the force on the owner (force_out) and n x F
+/// (lever_out); the owners' sums are the caller's. Returns the lowest owner index with a contact
+/// deeper than max_frac of the smaller radius (index_t max when none).
+/// U = 2 (two batches interleaved) measured no faster than U = 1: the loop is bound by
+/// instruction throughput, not by latency.
+template <int U>
+AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in, index_t b, index_t e) noexcept {
+#define AWJ_DEM_FOR_U _Pragma("GCC unroll 4") for (int u = 0; u < U; ++u)
   const __m512d h0 = _mm512_set1_pd(in.half[0]), h1 = _mm512_set1_pd(in.half[1]), h2 = _mm512_set1_pd(in.half[2]);
   const __m512d nh0 = _mm512_set1_pd(-in.half[0]), nh1 = _mm512_set1_pd(-in.half[1]), nh2 = _mm512_set1_pd(-in.half[2]);
   const __m512d L0 = _mm512_set1_pd(in.length[0]), L1 = _mm512_set1_pd(in.length[1]), L2 = _mm512_set1_pd(in.length[2]);
@@ -119,140 +167,157 @@ AWJ_DEM_AVX512_TARGET inline bool hm_grain_avx512(const hm_batch_input& in, inde
   const __m512d two_e = _mm512_set1_pd(in.law.two_e), kt_kn = _mm512_set1_pd(in.law.kt_over_kn);
   const __m512d damp_n = _mm512_set1_pd(in.law.damp_n), damp_t = _mm512_set1_pd(in.law.damp_t), mu = _mm512_set1_pd(in.law.friction);
   const __m512d two_thirds = _mm512_set1_pd(2.0 / 3.0), tiny = _mm512_set1_pd(1e-12);
-  __m512d af0 = zero, af1 = zero, af2 = zero, al0 = zero, al1 = zero, al2 = zero;
-  __mmask8 deep = 0;
-  for (index_t k = b; k < e; k += 8) {
-    const int cnt = static_cast<int>(std::min<index_t>(8, e - k));
-    const __mmask8 m = static_cast<__mmask8>(cnt == 8 ? 0xFF : (1u << cnt) - 1);
-    const __m512i j = _mm512_maskz_loadu_epi64(m, in.nb + k);
-    const __m512i idx = _mm512_add_epi64(_mm512_maskz_slli_epi64(0xFF, j, 3), _mm512_maskz_slli_epi64(0xFF, j, 2));  // 12 j
-    const double* P = in.packed;
-    __m512d d0 = sub(xi0, _mm512_mask_i64gather_pd(zero, m, idx, P + 0, 8));
-    __m512d d1 = sub(xi1, _mm512_mask_i64gather_pd(zero, m, idx, P + 1, 8));
-    __m512d d2 = sub(xi2, _mm512_mask_i64gather_pd(zero, m, idx, P + 2, 8));
-    const __m512d rj = _mm512_mask_i64gather_pd(zero, m, idx, P + 3, 8);
-    // the rest of the neighbour's state, gathered at once (not after the touch test: the loads
-    // then overlap instead of adding a second memory latency per grain)
-    const __m512d mj = _mm512_mask_i64gather_pd(one, m, idx, P + 7, 8);
-    const __m512d vj0 = _mm512_mask_i64gather_pd(zero, m, idx, P + 4, 8);
-    const __m512d vj1 = _mm512_mask_i64gather_pd(zero, m, idx, P + 5, 8);
-    const __m512d vj2 = _mm512_mask_i64gather_pd(zero, m, idx, P + 6, 8);
-    const __m512d wj0 = _mm512_mask_i64gather_pd(zero, m, idx, P + 8, 8);
-    const __m512d wj1 = _mm512_mask_i64gather_pd(zero, m, idx, P + 9, 8);
-    const __m512d wj2 = _mm512_mask_i64gather_pd(zero, m, idx, P + 10, 8);
-    d0 = _mm512_mask_sub_pd(d0, _mm512_cmp_pd_mask(d0, h0, _CMP_GT_OQ), d0, L0);
-    d0 = _mm512_mask_add_pd(d0, _mm512_cmp_pd_mask(d0, nh0, _CMP_LT_OQ), d0, L0);
-    d1 = _mm512_mask_sub_pd(d1, _mm512_cmp_pd_mask(d1, h1, _CMP_GT_OQ), d1, L1);
-    d1 = _mm512_mask_add_pd(d1, _mm512_cmp_pd_mask(d1, nh1, _CMP_LT_OQ), d1, L1);
-    d2 = _mm512_mask_sub_pd(d2, _mm512_cmp_pd_mask(d2, h2, _CMP_GT_OQ), d2, L2);
-    d2 = _mm512_mask_add_pd(d2, _mm512_cmp_pd_mask(d2, nh2, _CMP_LT_OQ), d2, L2);
-    const __m512d r2 = add(add(mul(d0, d0), mul(d1, d1)), mul(d2, d2));
-    const __m512d rs = add(ri, rj);
-    const __mmask8 on = static_cast<__mmask8>(_mm512_cmp_pd_mask(r2, mul(rs, rs), _CMP_LT_OQ) & m);
-    __mmask8 was = 0;
-    for (int q = 0; q < cnt; ++q) {
-      was = static_cast<__mmask8>(was | ((in.touch[k + q] != 0 ? 1u : 0u) << q));
-      in.touch[k + q] = static_cast<char>((on >> q) & 1);
+  const __m512i one_i = _mm512_set1_epi64(1);
+  const double* P = in.packed;
+  index_t bad = std::numeric_limits<index_t>::max();
+  for (index_t k0 = b; k0 < e; k0 += 8 * U) {
+    int cnt[U];
+    __mmask8 m[U], on[U], was[U];
+    __m512i ov[U];
+    __m512d d0[U], d1[U], d2[U], ri[U], rj[U], mi[U], mj[U], vi0[U], vi1[U], vi2[U], vj0[U], vj1[U], vj2[U];
+    __m512d wi0[U], wi1[U], wi2[U], wj0[U], wj1[U], wj2[U], r2[U], rs[U];
+    // loads: both grains' state of every lane (the owner's is in L1: its contacts are adjacent)
+    AWJ_DEM_FOR_U {
+      const index_t k = k0 + 8 * u;
+      cnt[u] = static_cast<int>(std::clamp<index_t>(e - k, 0, 8));
+      m[u] = static_cast<__mmask8>(cnt[u] == 8 ? 0xFF : (1u << cnt[u]) - 1);
+      ov[u] = _mm512_maskz_loadu_epi64(m[u], in.own + k);
+      // record indices of the eight lanes; lanes past the end repeat a valid one (masked below)
+      alignas(64) std::int64_t gj[8], gi[8];
+      for (int q = 0; q < 8; ++q) {
+        gj[q] = q < cnt[u] ? in.nb[k + q] : q > 0 ? gj[0] : 0;  // an empty batch reads grain 0
+        gi[q] = q < cnt[u] ? in.own[k + q] : q > 0 ? gi[0] : 0;
+      }
+      const grains8 J = load_grains8(P, gj), I = load_grains8(P, gi);
+      d0[u] = sub(I.x0, J.x0);
+      d1[u] = sub(I.x1, J.x1);
+      d2[u] = sub(I.x2, J.x2);
+      ri[u] = I.r;
+      rj[u] = J.r;
+      mi[u] = I.m;
+      mj[u] = J.m;
+      vi0[u] = I.v0, vi1[u] = I.v1, vi2[u] = I.v2;
+      vj0[u] = J.v0, vj1[u] = J.v1, vj2[u] = J.v2;
+      wi0[u] = I.w0, wi1[u] = I.w1, wi2[u] = I.w2;
+      wj0[u] = J.w0, wj1[u] = J.w1, wj2[u] = J.w2;
     }
-    double* const fo = in.force_out + 3 * k;
-    double* const lo = in.lever_out + 3 * k;
-    if (!on) {
-      store_aos3(fo, cnt, zero, zero, zero);
-      store_aos3(lo, cnt, zero, zero, zero);
-      continue;
+    // minimum image, touch test, touch flags
+    AWJ_DEM_FOR_U {
+      d0[u] = _mm512_mask_sub_pd(d0[u], _mm512_cmp_pd_mask(d0[u], h0, _CMP_GT_OQ), d0[u], L0);
+      d0[u] = _mm512_mask_add_pd(d0[u], _mm512_cmp_pd_mask(d0[u], nh0, _CMP_LT_OQ), d0[u], L0);
+      d1[u] = _mm512_mask_sub_pd(d1[u], _mm512_cmp_pd_mask(d1[u], h1, _CMP_GT_OQ), d1[u], L1);
+      d1[u] = _mm512_mask_add_pd(d1[u], _mm512_cmp_pd_mask(d1[u], nh1, _CMP_LT_OQ), d1[u], L1);
+      d2[u] = _mm512_mask_sub_pd(d2[u], _mm512_cmp_pd_mask(d2[u], h2, _CMP_GT_OQ), d2[u], L2);
+      d2[u] = _mm512_mask_add_pd(d2[u], _mm512_cmp_pd_mask(d2[u], nh2, _CMP_LT_OQ), d2[u], L2);
+      r2[u] = add(add(mul(d0[u], d0[u]), mul(d1[u], d1[u])), mul(d2[u], d2[u]));
+      rs[u] = add(ri[u], rj[u]);
+      on[u] = static_cast<__mmask8>(_mm512_cmp_pd_mask(r2[u], mul(rs[u], rs[u]), _CMP_LT_OQ) & m[u]);
+      char* const t = in.touch + k0 + 8 * u;
+      if (cnt[u] == 8) {
+        const __m512i tw = _mm512_maskz_cvtepu8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t)));
+        was[u] = _mm512_test_epi64_mask(tw, tw);
+      } else {
+        was[u] = 0;
+        for (int q = 0; q < cnt[u]; ++q) was[u] = static_cast<__mmask8>(was[u] | ((t[q] != 0 ? 1u : 0u) << q));
+      }
+      _mm512_mask_cvtepi64_storeu_epi8(t, m[u], _mm512_maskz_mov_epi64(on[u], one_i));
     }
-    const __mmask8 fresh = static_cast<__mmask8>(on & ~was);
-    // kinematics
-    const __m512d dist = sqrt8(r2);
-    const __m512d invd = _mm512_div_pd(one, dist);
-    const __mmask8 same = _mm512_cmp_pd_mask(dist, zero, _CMP_EQ_OQ);
-    const __m512d n0 = _mm512_mask_mov_pd(mul(d0, invd), same, one);
-    const __m512d n1 = _mm512_mask_mov_pd(mul(d1, invd), same, zero);
-    const __m512d n2 = _mm512_mask_mov_pd(mul(d2, invd), same, zero);
-    const __m512d overlap = sub(rs, dist);
-    deep = static_cast<__mmask8>(deep | (on & _mm512_cmp_pd_mask(overlap, mul(frac, min8(ri, rj)), _CMP_GT_OQ)));
-    const __m512d ms = add(mi, mj);
-    const __m512d inv = _mm512_div_pd(one, mul(rs, ms));
-    const __m512d reff = mul(mul(mul(ri, rj), ms), inv);
-    const __m512d meff = mul(mul(mul(mi, mj), rs), inv);
-    const __m512d a0 = add(mul(ri, wi0), mul(rj, wj0)), a1 = add(mul(ri, wi1), mul(rj, wj1)), a2 = add(mul(ri, wi2), mul(rj, wj2));
-    const __m512d u0 = sub(sub(vi0, vj0), sub(mul(a1, n2), mul(a2, n1)));
-    const __m512d u1 = sub(sub(vi1, vj1), sub(mul(a2, n0), mul(a0, n2)));
-    const __m512d u2 = sub(sub(vi2, vj2), sub(mul(a0, n1), mul(a1, n0)));
-    // Hertz normal force with Tsuji damping (lanes not touching give NaN here; masked below)
-    const __m512d srd = sqrt8(mul(reff, max8(overlap, zero)));
-    const __m512d kn = mul(two_e, srd);
-    const __m512d kt = mul(kn, kt_kn);
-    const __m512d qq = sqrt8(mul(meff, srd));
-    const __m512d gn = mul(damp_n, qq), gt = mul(damp_t, qq);
-    const __m512d vn = add(add(mul(u0, n0), mul(u1, n1)), mul(u2, n2));
-    const __m512d fn = max8(sub(mul(mul(kn, overlap), two_thirds), mul(gn, vn)), zero);
-    const __m512d vt0 = sub(u0, mul(vn, n0)), vt1 = sub(u1, mul(vn, n1)), vt2 = sub(u2, mul(vn, n2));
-    // tangential spring: into the tangent plane, advanced, Coulomb limit
-    __m512d s0, s1, s2;
-    load_aos3(in.hist + 3 * k, cnt, s0, s1, s2);
-    const __m512d old0 = s0, old1 = s1, old2 = s2;
-    s0 = _mm512_mask_mov_pd(s0, fresh, zero);
-    s1 = _mm512_mask_mov_pd(s1, fresh, zero);
-    s2 = _mm512_mask_mov_pd(s2, fresh, zero);
-    const __m512d sn = add(add(mul(s0, n0), mul(s1, n1)), mul(s2, n2));
-    const __m512d before2 = add(add(mul(s0, s0), mul(s1, s1)), mul(s2, s2));
-    s0 = sub(s0, mul(sn, n0));
-    s1 = sub(s1, mul(sn, n1));
-    s2 = sub(s2, mul(sn, n2));
-    const __mmask8 turned = _mm512_cmp_pd_mask(mul(sn, sn), mul(tiny, before2), _CMP_GT_OQ);
-    if (turned & on) {
-      const __m512d after2 = add(add(mul(s0, s0), mul(s1, s1)), mul(s2, s2));
-      const __mmask8 rescale = static_cast<__mmask8>(turned & on & _mm512_cmp_pd_mask(after2, zero, _CMP_GT_OQ));
-      const __m512d sc = sqrt8(_mm512_div_pd(before2, _mm512_mask_mov_pd(one, rescale, after2)));
-      s0 = _mm512_mask_mul_pd(s0, rescale, s0, sc);
-      s1 = _mm512_mask_mul_pd(s1, rescale, s1, sc);
-      s2 = _mm512_mask_mul_pd(s2, rescale, s2, sc);
+    __m512d n0[U], n1[U], n2[U], fn[U], vt0[U], vt1[U], vt2[U], kt[U], gt[U];
+    // kinematics and the Hertz normal force with Tsuji damping (lanes not touching may give NaN
+    // here; masked below)
+    AWJ_DEM_FOR_U {
+      const __m512d dist = sqrt8(r2[u]);
+      const __m512d invd = _mm512_div_pd(one, dist);
+      const __mmask8 same = _mm512_cmp_pd_mask(dist, zero, _CMP_EQ_OQ);
+      n0[u] = _mm512_mask_mov_pd(mul(d0[u], invd), same, one);
+      n1[u] = _mm512_mask_mov_pd(mul(d1[u], invd), same, zero);
+      n2[u] = _mm512_mask_mov_pd(mul(d2[u], invd), same, zero);
+      const __m512d overlap = sub(rs[u], dist);
+      const __mmask8 deep = static_cast<__mmask8>(on[u] & _mm512_cmp_pd_mask(overlap, mul(frac, min8(ri[u], rj[u])), _CMP_GT_OQ));
+      if (deep) {  // rare: the lowest owner of a deep lane, scalar
+        alignas(64) std::int64_t o[8];
+        _mm512_store_si512(o, ov[u]);
+        for (int q = 0; q < 8; ++q)
+          if ((deep >> q) & 1) bad = std::min<index_t>(bad, o[q]);
+      }
+      const __m512d ms = add(mi[u], mj[u]);
+      const __m512d inv = _mm512_div_pd(one, mul(rs[u], ms));
+      const __m512d reff = mul(mul(mul(ri[u], rj[u]), ms), inv);
+      const __m512d meff = mul(mul(mul(mi[u], mj[u]), rs[u]), inv);
+      const __m512d a0 = add(mul(ri[u], wi0[u]), mul(rj[u], wj0[u]));
+      const __m512d a1 = add(mul(ri[u], wi1[u]), mul(rj[u], wj1[u]));
+      const __m512d a2 = add(mul(ri[u], wi2[u]), mul(rj[u], wj2[u]));
+      const __m512d u0 = sub(sub(vi0[u], vj0[u]), sub(mul(a1, n2[u]), mul(a2, n1[u])));
+      const __m512d u1 = sub(sub(vi1[u], vj1[u]), sub(mul(a2, n0[u]), mul(a0, n2[u])));
+      const __m512d u2 = sub(sub(vi2[u], vj2[u]), sub(mul(a0, n1[u]), mul(a1, n0[u])));
+      const __m512d srd = sqrt8(mul(reff, max8(overlap, zero)));
+      const __m512d kn = mul(two_e, srd);
+      kt[u] = mul(kn, kt_kn);
+      const __m512d qq = sqrt8(mul(meff, srd));
+      const __m512d gn = mul(damp_n, qq);
+      gt[u] = mul(damp_t, qq);
+      const __m512d vn = add(add(mul(u0, n0[u]), mul(u1, n1[u])), mul(u2, n2[u]));
+      fn[u] = max8(sub(mul(mul(kn, overlap), two_thirds), mul(gn, vn)), zero);
+      vt0[u] = sub(u0, mul(vn, n0[u]));
+      vt1[u] = sub(u1, mul(vn, n1[u]));
+      vt2[u] = sub(u2, mul(vn, n2[u]));
     }
-    s0 = add(s0, mul(vt0, dt));
-    s1 = add(s1, mul(vt1, dt));
-    s2 = add(s2, mul(vt2, dt));
-    __m512d ft0 = sub(sub(zero, mul(kt, s0)), mul(gt, vt0));
-    __m512d ft1 = sub(sub(zero, mul(kt, s1)), mul(gt, vt1));
-    __m512d ft2 = sub(sub(zero, mul(kt, s2)), mul(gt, vt2));
-    const __m512d f2 = add(add(mul(ft0, ft0), mul(ft1, ft1)), mul(ft2, ft2));
-    const __m512d lim = mul(mu, fn);
-    const __mmask8 slip = static_cast<__mmask8>(on & _mm512_cmp_pd_mask(f2, mul(lim, lim), _CMP_GT_OQ));
-    if (slip) {
-      const __m512d sc = _mm512_div_pd(lim, sqrt8(_mm512_mask_mov_pd(one, slip, f2)));
-      ft0 = _mm512_mask_mul_pd(ft0, slip, ft0, sc);
-      ft1 = _mm512_mask_mul_pd(ft1, slip, ft1, sc);
-      ft2 = _mm512_mask_mul_pd(ft2, slip, ft2, sc);
-      const __m512d ikt = _mm512_div_pd(one, _mm512_mask_mov_pd(one, slip, kt));
-      s0 = _mm512_mask_mov_pd(s0, slip, sub(zero, mul(add(ft0, mul(gt, vt0)), ikt)));
-      s1 = _mm512_mask_mov_pd(s1, slip, sub(zero, mul(add(ft1, mul(gt, vt1)), ikt)));
-      s2 = _mm512_mask_mov_pd(s2, slip, sub(zero, mul(add(ft2, mul(gt, vt2)), ikt)));
+    // tangential spring: into the tangent plane, advanced, Coulomb limit; outputs
+    AWJ_DEM_FOR_U {
+      const index_t k = k0 + 8 * u;
+      const __mmask8 fresh = static_cast<__mmask8>(on[u] & ~was[u]);
+      __m512d s0, s1, s2;
+      load_aos3(in.hist + 3 * k, cnt[u], s0, s1, s2);
+      const __m512d old0 = s0, old1 = s1, old2 = s2;
+      s0 = _mm512_mask_mov_pd(s0, fresh, zero);
+      s1 = _mm512_mask_mov_pd(s1, fresh, zero);
+      s2 = _mm512_mask_mov_pd(s2, fresh, zero);
+      const __m512d sn = add(add(mul(s0, n0[u]), mul(s1, n1[u])), mul(s2, n2[u]));
+      const __m512d before2 = add(add(mul(s0, s0), mul(s1, s1)), mul(s2, s2));
+      s0 = sub(s0, mul(sn, n0[u]));
+      s1 = sub(s1, mul(sn, n1[u]));
+      s2 = sub(s2, mul(sn, n2[u]));
+      const __mmask8 turned = _mm512_cmp_pd_mask(mul(sn, sn), mul(tiny, before2), _CMP_GT_OQ);
+      if (turned & on[u]) {
+        const __m512d after2 = add(add(mul(s0, s0), mul(s1, s1)), mul(s2, s2));
+        const __mmask8 rescale = static_cast<__mmask8>(turned & on[u] & _mm512_cmp_pd_mask(after2, zero, _CMP_GT_OQ));
+        const __m512d sc = sqrt8(_mm512_div_pd(before2, _mm512_mask_mov_pd(one, rescale, after2)));
+        s0 = _mm512_mask_mul_pd(s0, rescale, s0, sc);
+        s1 = _mm512_mask_mul_pd(s1, rescale, s1, sc);
+        s2 = _mm512_mask_mul_pd(s2, rescale, s2, sc);
+      }
+      s0 = add(s0, mul(vt0[u], dt));
+      s1 = add(s1, mul(vt1[u], dt));
+      s2 = add(s2, mul(vt2[u], dt));
+      __m512d ft0 = sub(sub(zero, mul(kt[u], s0)), mul(gt[u], vt0[u]));
+      __m512d ft1 = sub(sub(zero, mul(kt[u], s1)), mul(gt[u], vt1[u]));
+      __m512d ft2 = sub(sub(zero, mul(kt[u], s2)), mul(gt[u], vt2[u]));
+      const __m512d f2 = add(add(mul(ft0, ft0), mul(ft1, ft1)), mul(ft2, ft2));
+      const __m512d lim = mul(mu, fn[u]);
+      const __mmask8 slip = static_cast<__mmask8>(on[u] & _mm512_cmp_pd_mask(f2, mul(lim, lim), _CMP_GT_OQ));
+      if (slip) {
+        const __m512d sc = _mm512_div_pd(lim, sqrt8(_mm512_mask_mov_pd(one, slip, f2)));
+        ft0 = _mm512_mask_mul_pd(ft0, slip, ft0, sc);
+        ft1 = _mm512_mask_mul_pd(ft1, slip, ft1, sc);
+        ft2 = _mm512_mask_mul_pd(ft2, slip, ft2, sc);
+        const __m512d ikt = _mm512_div_pd(one, _mm512_mask_mov_pd(one, slip, kt[u]));
+        s0 = _mm512_mask_mov_pd(s0, slip, sub(zero, mul(add(ft0, mul(gt[u], vt0[u])), ikt)));
+        s1 = _mm512_mask_mov_pd(s1, slip, sub(zero, mul(add(ft1, mul(gt[u], vt1[u])), ikt)));
+        s2 = _mm512_mask_mov_pd(s2, slip, sub(zero, mul(add(ft2, mul(gt[u], vt2[u])), ikt)));
+      }
+      store_aos3(in.hist + 3 * k, cnt[u], _mm512_mask_mov_pd(old0, on[u], s0), _mm512_mask_mov_pd(old1, on[u], s1),
+                 _mm512_mask_mov_pd(old2, on[u], s2));
+      // force on the owner and n x F; zero where not touching
+      const __m512d F0 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n0[u]), ft0));
+      const __m512d F1 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n1[u]), ft1));
+      const __m512d F2 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n2[u]), ft2));
+      store_aos3(in.force_out + 3 * k, cnt[u], F0, F1, F2);
+      store_aos3(in.lever_out + 3 * k, cnt[u], _mm512_maskz_mov_pd(on[u], sub(mul(n1[u], F2), mul(n2[u], F1))),
+                 _mm512_maskz_mov_pd(on[u], sub(mul(n2[u], F0), mul(n0[u], F2))), _mm512_maskz_mov_pd(on[u], sub(mul(n0[u], F1), mul(n1[u], F0))));
     }
-    store_aos3(in.hist + 3 * k, cnt, _mm512_mask_mov_pd(old0, on, s0), _mm512_mask_mov_pd(old1, on, s1), _mm512_mask_mov_pd(old2, on, s2));
-    // force on the owner and n x F; zero where not touching
-    const __m512d F0 = _mm512_maskz_mov_pd(on, add(mul(fn, n0), ft0));
-    const __m512d F1 = _mm512_maskz_mov_pd(on, add(mul(fn, n1), ft1));
-    const __m512d F2 = _mm512_maskz_mov_pd(on, add(mul(fn, n2), ft2));
-    const __m512d l0 = _mm512_maskz_mov_pd(on, sub(mul(n1, F2), mul(n2, F1)));
-    const __m512d l1 = _mm512_maskz_mov_pd(on, sub(mul(n2, F0), mul(n0, F2)));
-    const __m512d l2 = _mm512_maskz_mov_pd(on, sub(mul(n0, F1), mul(n1, F0)));
-    store_aos3(fo, cnt, F0, F1, F2);
-    store_aos3(lo, cnt, l0, l1, l2);
-    af0 = add(af0, F0);
-    af1 = add(af1, F1);
-    af2 = add(af2, F2);
-    al0 = add(al0, l0);
-    al1 = add(al1, l1);
-    al2 = add(al2, l2);
   }
-  const double r = gi[3];
-  f[0] += hsum8(af0);
-  f[1] += hsum8(af1);
-  f[2] += hsum8(af2);
-  t[0] -= r * hsum8(al0);
-  t[1] -= r * hsum8(al1);
-  t[2] -= r * hsum8(al2);
-  return deep != 0;
+  return bad;
+#undef AWJ_DEM_FOR_U
 }
 #endif
 
