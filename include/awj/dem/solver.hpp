@@ -62,6 +62,8 @@ inline constexpr index_t parallel_min_grains = 1024;
 /// Grains per block of the vector contact loop (their contacts' outputs stay in cache for the
 /// owners' sums).
 inline constexpr index_t simd_block = 64;
+/// Prefetch distance (reverse-list entries) of the gather of the other sides of the contacts.
+inline constexpr index_t reverse_prefetch = 32;
 
 namespace grain_field {
 struct angular_velocity { using type = vec3; static constexpr const char* name = "angular_velocity"; };
@@ -308,6 +310,7 @@ class Solver {
     constexpr bool simd = false;
 #endif
     const index_t blocks = (n + simd_block - 1) / simd_block;
+    const index_t rtotal = roff[n];
 #pragma omp parallel if (n >= parallel_min_grains)
     {
 #pragma omp for schedule(static)
@@ -403,6 +406,12 @@ class Solver {
         if (b == e) continue;
         vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
         for (index_t q = b; q < e; ++q) {
+          // the owners of far contacts (the previous plane of a bed) wrote them long ago: fetch
+          // ahead (rk is read in order)
+          if (q + reverse_prefetch < rtotal) {
+            __builtin_prefetch(cf_out + rk[q + reverse_prefetch]);
+            __builtin_prefetch(cc_out + rk[q + reverse_prefetch]);
+          }
           const index_t k = rk[q];
           fj -= cf_out[k];
           lj += cc_out[k];
