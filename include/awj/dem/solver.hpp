@@ -246,14 +246,12 @@ class Solver {
       ensure_lists();
       compute_forces(0);
     }
-    kick(0.5 * dt_s);
-    drift(dt_s);
+    kick_drift_pack(0.5 * dt_s, dt_s);  // also the packed state the contact loop reads
     if (wall_count_ > 0) move_walls(dt_s);
-    ensure_lists();
+    ensure_lists();  // a rebuild neither moves nor reorders grains: the packed state stays valid
     current_time_ = time_ + dt_s;
-    compute_forces(dt_s);
-    kick(0.5 * dt_s);
-    check_finite(dt_s);
+    evaluate_forces(dt_s, true);
+    kick_check(0.5 * dt_s);
     time_ += dt_s;
     ++step_;
   }
@@ -266,7 +264,12 @@ class Solver {
   /// the lever part n x F, the rolling torque). A second pass gathers those per grain in a fixed
   /// order (its reverse list). No grain is written by two threads, no atomics, and every sum has
   /// the same order with any thread count.
-  void compute_forces(real dt_s) {
+  void compute_forces(real dt_s) { evaluate_forces(dt_s, false); }
+
+
+ private:
+  /// compute_forces(); packed: the packed grain state was written by kick_drift_pack() of this step.
+  void evaluate_forces(real dt_s, bool packed) {
     ensure_lists();
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
@@ -280,7 +283,10 @@ class Solver {
     constexpr bool rolling = !std::is_same_v<Rolling, NoRolling>;
     // the grain state the contact loop reads, packed per grain (one or two cache lines per
     // neighbour instead of five arrays)
-    packed_.resize(static_cast<std::size_t>(n));
+    if (packed_.size() != static_cast<std::size_t>(n)) {
+      packed_.resize(static_cast<std::size_t>(n));
+      packed = false;
+    }
     packed_grain* pk = packed_.data();
     const index_t* off = hoff_.data();
     const index_t* nb = hnb_.data();
@@ -288,8 +294,7 @@ class Solver {
     const index_t* rk = rk_.data();
     contact_history* hist = hist_.data();
     char* touch = touching_.data();
-    vec3* cf_out = cforce_.data();
-    vec3* cc_out = ccross_.data();
+    contact_out* out = cout_.data();
     vec3* cm_out = rolling ? croll_.data() : nullptr;
     const bool walls = wall_count_ > 0;
     pending_count_.assign(walls ? static_cast<std::size_t>(n) : 0, 0);
@@ -302,8 +307,8 @@ class Solver {
     const bool simd = simd_capable && opt_.use_simd && detail::dem_cpu_has_avx512();
     detail::hm_batch_input batch{};
     if constexpr (simd_capable) {
-      batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch, reinterpret_cast<double*>(cf_out),
-               reinterpret_cast<double*>(cc_out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
+      batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch,
+               reinterpret_cast<double*>(out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
                dt_s, max_frac, law_.kernel()};
     }
 #else
@@ -313,8 +318,10 @@ class Solver {
     const index_t rtotal = roff[n];
 #pragma omp parallel if (n >= parallel_min_grains)
     {
+      if (!packed) {
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+        for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+      }
       if (simd) {
         // the vector loop over the contacts of a block of grains (lanes filled across owners),
         // then each owner's sums over its contacts in list order, and its walls
@@ -327,8 +334,8 @@ class Solver {
           for (index_t i = ib; i < ie; ++i) {
             vec3 fi = vec3::Zero(), li = vec3::Zero();
             for (index_t k = off[i]; k < off[i + 1]; ++k) {
-              fi += cf_out[k];
-              li += cc_out[k];
+              fi += out[k].force_N;
+              li += out[k].lever;
             }
             vec3 ti = -pk[i].r * li;
             bool too_deep = false;
@@ -354,8 +361,7 @@ class Solver {
             const real r2 = d.squaredNorm();
             if (r2 >= rs * rs) {
               touch[k] = 0;
-              cf_out[k] = vec3::Zero();
-              cc_out[k] = vec3::Zero();
+              out[k] = contact_out{};
               if constexpr (rolling) cm_out[k] = vec3::Zero();
               continue;
             }
@@ -382,8 +388,7 @@ class Solver {
             const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
             fi += cf.force_N;
             ti -= ri * lever;
-            cf_out[k] = cf.force_N;
-            cc_out[k] = lever;
+            out[k] = {cf.force_N, lever, {0, 0}};
             if constexpr (rolling) {
               const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
               ti += m;
@@ -408,13 +413,10 @@ class Solver {
         for (index_t q = b; q < e; ++q) {
           // the owners of far contacts (the previous plane of a bed) wrote them long ago: fetch
           // ahead (rk is read in order)
-          if (q + reverse_prefetch < rtotal) {
-            __builtin_prefetch(cf_out + rk[q + reverse_prefetch]);
-            __builtin_prefetch(cc_out + rk[q + reverse_prefetch]);
-          }
+          if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
           const index_t k = rk[q];
-          fj -= cf_out[k];
-          lj += cc_out[k];
+          fj -= out[k].force_N;
+          lj += out[k].lever;
           if constexpr (rolling) tj -= cm_out[k];
         }
         f[j] = fj;
@@ -426,6 +428,7 @@ class Solver {
     forces_valid_ = true;
   }
 
+ public:
   /// Wall impacts since the last take_impacts() (or since the start).
   std::span<const wall_impact> impacts() const noexcept { return impacts_; }
   /// Appends the wall impacts since the last call to out and forgets them.
@@ -533,8 +536,58 @@ class Solver {
     return p;
   }
 
-  void kick(real h) {
+  /// First half kick, drift (periodic wrap, largest displacement since the list build against
+  /// half the skin) and the packed grain state of the contact loop, in one pass over the grains
+  /// (the arithmetic of a kick then a drift, per grain).
+  void kick_drift_pack(real h, real dt) {
     const index_t n = static_cast<index_t>(g_.size());
+    const auto x = g_.template span<position>();
+    const auto v = g_.template span<velocity>();
+    const auto w = g_.template span<grain_field::angular_velocity>();
+    const auto f = std::as_const(g_).template span<force>();
+    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
+    const auto tq = std::as_const(g_).template span<grain_field::torque>();
+    const auto m = std::as_const(g_).template span<awj::field::mass>();
+    const auto I = std::as_const(g_).template span<grain_field::inertia>();
+    const auto rad = std::as_const(g_).template span<awj::field::radius>();
+    const vec3 g = opt_.gravity_m_s2;
+    const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
+    const std::array<bool, 3> per = opt_.box.periodic;
+    const bool any = opt_.box.any();
+    real maxd2 = 0;
+    const vec3* xr = x_ref_.data();
+    const bool have_ref = !lists_dirty_ && x_ref_.size() == static_cast<std::size_t>(n);
+    packed_.resize(static_cast<std::size_t>(n));
+    packed_grain* pk = packed_.data();
+    const minimum_image img = img_;
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
+    for (index_t i = 0; i < n; ++i) {
+      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      vec3 p = x[i] + dt * vi;
+      if (any)
+        for (int a = 0; a < 3; ++a)
+          if (per[a]) {
+            p[a] += p[a] < lo[a] ? L[a] : 0.0;
+            p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
+          }
+      v[i] = vi;
+      w[i] = wi;
+      x[i] = p;
+      pk[i] = {p, rad[i], vi, m[i], wi, 0};
+      if (have_ref) {
+        vec3 d = p - xr[i];
+        img.apply(d);
+        maxd2 = std::max(maxd2, d.squaredNorm());
+      }
+    }
+    if (!have_ref || 4 * maxd2 > skin_ * skin_) lists_dirty_ = true;
+  }
+
+  /// Second half kick and the finiteness check, in one pass.
+  void kick_check(real h) {
+    const index_t n = static_cast<index_t>(g_.size());
+    const auto x = std::as_const(g_).template span<position>();
     const auto v = g_.template span<velocity>();
     const auto w = g_.template span<grain_field::angular_velocity>();
     const auto f = std::as_const(g_).template span<force>();
@@ -543,52 +596,21 @@ class Solver {
     const auto m = std::as_const(g_).template span<awj::field::mass>();
     const auto I = std::as_const(g_).template span<grain_field::inertia>();
     const vec3 g = opt_.gravity_m_s2;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i) {
-      v[i] += h * ((f[i] + fe[i]) / m[i] + g);
-      w[i] += (h / I[i]) * tq[i];
-    }
-  }
-
-  void drift(real dt) {
-    const index_t n = static_cast<index_t>(g_.size());
-    const auto x = g_.template span<position>();
-    const auto v = std::as_const(g_).template span<velocity>();
-    const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
-    const std::array<bool, 3> per = opt_.box.periodic;
-    const bool any = opt_.box.any();
-    real maxd2 = 0;
-    const vec3* xr = x_ref_.data();
-    const bool have_ref = !lists_dirty_ && x_ref_.size() == static_cast<std::size_t>(n);
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i) {
-      vec3 p = x[i] + dt * v[i];
-      if (any)
-        for (int a = 0; a < 3; ++a)
-          if (per[a]) {
-            p[a] += p[a] < lo[a] ? L[a] : 0.0;
-            p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
-          }
-      x[i] = p;
-      if (have_ref) {
-        vec3 d = p - xr[i];
-        img_.apply(d);
-        maxd2 = std::max(maxd2, d.squaredNorm());
-      }
-    }
-    if (!have_ref || 4 * maxd2 > skin_ * skin_) lists_dirty_ = true;
-  }
-
-  void check_finite(real /*dt*/) {
-    const index_t n = static_cast<index_t>(g_.size());
-    const auto x = std::as_const(g_).template span<position>();
-    const auto v = std::as_const(g_).template span<velocity>();
-    const auto w = std::as_const(g_).template span<grain_field::angular_velocity>();
     index_t bad = std::numeric_limits<index_t>::max();
 #pragma omp parallel for schedule(static) reduction(min : bad) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i)
-      if (!(x[i].allFinite() && v[i].allFinite() && w[i].allFinite())) bad = std::min(bad, i);
+    for (index_t i = 0; i < n; ++i) {
+      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      v[i] = vi;
+      w[i] = wi;
+      // a sum is non-finite when a term is (Eigen's allFinite() is not inlined here); the rare
+      // overflow of a sum of finite terms is then sorted out below by allFinite()
+      if (!std::isfinite((x[i].sum() + vi.sum()) + wi.sum())) bad = std::min(bad, i);
+    }
     if (bad == std::numeric_limits<index_t>::max()) return;
+    for (; bad < n && x[bad].allFinite() && v[bad].allFinite() && w[bad].allFinite(); ++bad) {
+    }
+    if (bad == n) return;  // only sums of huge finite values overflowed
     const std::size_t b = static_cast<std::size_t>(bad);
     const char* what = !x[b].allFinite() ? "position" : !v[b].allFinite() ? "velocity" : "angular velocity";
     const vec3& q = !x[b].allFinite() ? x[b] : !v[b].allFinite() ? v[b] : w[b];
@@ -731,8 +753,7 @@ class Solver {
         rown_[q] = static_cast<index_t>(i);
         hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
       }
-    cforce_.resize(p);
-    ccross_.resize(p);
+    cout_.resize(p);
     if constexpr (!std::is_same_v<Rolling, NoRolling>) croll_.resize(p);
   }
 
@@ -836,9 +857,17 @@ class Solver {
     vec3 w;
     real pad;
   };
+  /// Per contact: the force on the owner and n x F, one 64-byte line (the gather of the other
+  /// sides reads one line per contact).
+  struct alignas(64) contact_out {
+    vec3 force_N = vec3::Zero();
+    vec3 lever = vec3::Zero();
+    real pad[2] = {0, 0};
+  };
   static constexpr bool simd_capable = [] {
     if constexpr (std::is_same_v<Law, HertzMindlin> && std::is_same_v<Rolling, NoRolling>)
-      return sizeof(contact_history) == 3 * sizeof(real) && sizeof(packed_grain) == 12 * sizeof(real) && sizeof(vec3) == 3 * sizeof(real);
+      return sizeof(contact_history) == 3 * sizeof(real) && sizeof(packed_grain) == 12 * sizeof(real) && sizeof(vec3) == 3 * sizeof(real) &&
+             sizeof(contact_out) == 8 * sizeof(real);
     else
       return false;
   }();
@@ -854,7 +883,8 @@ class Solver {
   std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
   std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
   std::vector<packed_grain> packed_;
-  std::vector<vec3> cforce_, ccross_, croll_;  // per contact: F on the owner, n x F, rolling torque
+  std::vector<contact_out> cout_;
+  std::vector<vec3> croll_;  // per contact: rolling torque on the owner
   std::vector<index_t> id_index_;
   std::vector<contact_history> hist_, old_hist_;
   std::vector<char> touching_, old_touch_;

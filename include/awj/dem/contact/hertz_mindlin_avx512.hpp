@@ -45,8 +45,7 @@ struct hm_batch_input {
   const index_t* own;      ///< owner (grain index) of each half-list contact
   double* hist;            ///< tangential spring, 3 doubles per contact
   char* touch;             ///< 1 while the contact is closed
-  double* force_out;       ///< force on the owner, 3 doubles per contact
-  double* lever_out;       ///< n x F, 3 doubles per contact
+  double* out;             ///< per contact, 8 doubles (one 64-byte line): force on the owner, n x F, 0, 0
   double half[3];          ///< minimum image: half box lengths (infinite on open axes)
   double length[3];
   double dt;
@@ -102,6 +101,27 @@ AWJ_DEM_AVX512_TARGET inline void store_aos3(double* p, int cnt, __m512d x, __m5
   _mm512_mask_storeu_pd(p + 16, mc, c);
 }
 
+/// 8 x 8 transpose: out[c] holds element c of a0..a7 (a 3-stage unpack / 128-bit shuffle network).
+[[gnu::always_inline]] AWJ_DEM_AVX512_TARGET inline void transpose8(__m512d a0, __m512d a1, __m512d a2, __m512d a3, __m512d a4, __m512d a5,
+                                                                 __m512d a6, __m512d a7, __m512d* out) noexcept {
+  const __m512d t0 = _mm512_maskz_unpacklo_pd(0xFF, a0, a1), t1 = _mm512_maskz_unpackhi_pd(0xFF, a0, a1);
+  const __m512d t2 = _mm512_maskz_unpacklo_pd(0xFF, a2, a3), t3 = _mm512_maskz_unpackhi_pd(0xFF, a2, a3);
+  const __m512d t4 = _mm512_maskz_unpacklo_pd(0xFF, a4, a5), t5 = _mm512_maskz_unpackhi_pd(0xFF, a4, a5);
+  const __m512d t6 = _mm512_maskz_unpacklo_pd(0xFF, a6, a7), t7 = _mm512_maskz_unpackhi_pd(0xFF, a6, a7);
+  const __m512d u0 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0x88), u1 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0xDD);
+  const __m512d u2 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0x88), u3 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0xDD);
+  const __m512d u4 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0x88), u5 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0xDD);
+  const __m512d u6 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0x88), u7 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0xDD);
+  out[0] = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0x88);
+  out[4] = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0xDD);
+  out[2] = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0x88);
+  out[6] = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0xDD);
+  out[1] = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0x88);
+  out[5] = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0xDD);
+  out[3] = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0x88);
+  out[7] = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0xDD);
+}
+
 /// The state of eight grains (packed records of 12 doubles: x(3), r, v(3), m, w(3), pad) at
 /// indices g[0..7], transposed to one vector per field: eight record loads and a 3-stage 8 x 8
 /// transpose (plus a 4-wide one for w) instead of eleven gathers (a gather of eight doubles costs
@@ -114,25 +134,10 @@ AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::in
   const __m512d A2 = _mm512_loadu_pd(P + 12 * g[2]), A3 = _mm512_loadu_pd(P + 12 * g[3]);
   const __m512d A4 = _mm512_loadu_pd(P + 12 * g[4]), A5 = _mm512_loadu_pd(P + 12 * g[5]);
   const __m512d A6 = _mm512_loadu_pd(P + 12 * g[6]), A7 = _mm512_loadu_pd(P + 12 * g[7]);
-  // stage 1: pairs of records, even and odd fields
-  const __m512d t0 = _mm512_maskz_unpacklo_pd(0xFF, A0, A1), t1 = _mm512_maskz_unpackhi_pd(0xFF, A0, A1);
-  const __m512d t2 = _mm512_maskz_unpacklo_pd(0xFF, A2, A3), t3 = _mm512_maskz_unpackhi_pd(0xFF, A2, A3);
-  const __m512d t4 = _mm512_maskz_unpacklo_pd(0xFF, A4, A5), t5 = _mm512_maskz_unpackhi_pd(0xFF, A4, A5);
-  const __m512d t6 = _mm512_maskz_unpacklo_pd(0xFF, A6, A7), t7 = _mm512_maskz_unpackhi_pd(0xFF, A6, A7);
-  // stage 2: 128-bit lanes {0, 2} and {1, 3} of two pairs
-  const __m512d u0 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0x88), u1 = _mm512_maskz_shuffle_f64x2(0xFF, t0, t2, 0xDD);
-  const __m512d u2 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0x88), u3 = _mm512_maskz_shuffle_f64x2(0xFF, t1, t3, 0xDD);
-  const __m512d u4 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0x88), u5 = _mm512_maskz_shuffle_f64x2(0xFF, t4, t6, 0xDD);
-  const __m512d u6 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0x88), u7 = _mm512_maskz_shuffle_f64x2(0xFF, t5, t7, 0xDD);
+  __m512d c[8];
+  transpose8(A0, A1, A2, A3, A4, A5, A6, A7, c);
   grains8 o;
-  o.x0 = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0x88);  // field 0 of records 0..7
-  o.v0 = _mm512_maskz_shuffle_f64x2(0xFF, u0, u4, 0xDD);  // field 4
-  o.x2 = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0x88);  // field 2
-  o.v2 = _mm512_maskz_shuffle_f64x2(0xFF, u1, u5, 0xDD);  // field 6
-  o.x1 = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0x88);  // field 1
-  o.v1 = _mm512_maskz_shuffle_f64x2(0xFF, u2, u6, 0xDD);  // field 5
-  o.r = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0x88);   // field 3
-  o.m = _mm512_maskz_shuffle_f64x2(0xFF, u3, u7, 0xDD);   // field 7
+  o.x0 = c[0], o.x1 = c[1], o.x2 = c[2], o.r = c[3], o.v0 = c[4], o.v1 = c[5], o.v2 = c[6], o.m = c[7];
   // w: fields 8..10, four doubles per record (w and the pad)
   const __m512d B04 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[0] + 8)), _mm256_loadu_pd(P + 12 * g[4] + 8), 1);
   const __m512d B15 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[1] + 8)), _mm256_loadu_pd(P + 12 * g[5] + 8), 1);
@@ -151,8 +156,8 @@ AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::in
 /// Contacts [b, e) of the half lists, any owners (flat: lanes are filled across grains), U
 /// batches of eight per iteration written phase by phase (U batches' gathers issue before any of
 /// their arithmetic, so their memory latencies and their sqrt/div chains overlap instead of
-/// following one another). Stores per contact the force on the owner (force_out) and n x F
-/// (lever_out); the owners' sums are the caller's. Returns the lowest owner index with a contact
+/// following one another). Stores per contact the force on the owner and n x F (one 64-byte record
+/// in out); the owners' sums are the caller's. Returns the lowest owner index with a contact
 /// deeper than max_frac of the smaller radius (index_t max when none).
 /// U = 2 (two batches interleaved) measured no faster than U = 1: the loop is bound by
 /// instruction throughput, not by latency.
@@ -311,9 +316,12 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       const __m512d F0 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n0[u]), ft0));
       const __m512d F1 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n1[u]), ft1));
       const __m512d F2 = _mm512_maskz_mov_pd(on[u], add(mul(fn[u], n2[u]), ft2));
-      store_aos3(in.force_out + 3 * k, cnt[u], F0, F1, F2);
-      store_aos3(in.lever_out + 3 * k, cnt[u], _mm512_maskz_mov_pd(on[u], sub(mul(n1[u], F2), mul(n2[u], F1))),
-                 _mm512_maskz_mov_pd(on[u], sub(mul(n2[u], F0), mul(n0[u], F2))), _mm512_maskz_mov_pd(on[u], sub(mul(n0[u], F1), mul(n1[u], F0))));
+      const __m512d l0 = _mm512_maskz_mov_pd(on[u], sub(mul(n1[u], F2), mul(n2[u], F1)));
+      const __m512d l1 = _mm512_maskz_mov_pd(on[u], sub(mul(n2[u], F0), mul(n0[u], F2)));
+      const __m512d l2 = _mm512_maskz_mov_pd(on[u], sub(mul(n0[u], F1), mul(n1[u], F0)));
+      __m512d rec[8];
+      transpose8(F0, F1, F2, l0, l1, l2, zero, zero, rec);
+      for (int q = 0; q < cnt[u]; ++q) _mm512_store_pd(in.out + 8 * (k + q), rec[q]);
     }
   }
   return bad;
