@@ -15,7 +15,8 @@
 //   The owner evaluates the contact, adds its side and stores the other side per contact; a second
 //   pass gathers those per grain (reverse lists): no atomics, every sum in a fixed order, results
 //   independent of the thread count. Hertz-Mindlin without rolling resistance runs an AVX-512 loop
-//   (eight contacts per instruction, contact/hertz_mindlin_avx512.hpp) when the CPU has it.
+//   (eight contacts per instruction over blocks of simd_block owners, contact/hertz_mindlin_avx512.hpp)
+//   when the CPU has it; each owner then sums its contacts' outputs in list order.
 // - Contact history per contact (the owner's view), aligned with the half lists; on a rebuild it
 //   is carried over by grain ids (so it survives list rebuilds and any reordering of the store),
 //   zeroed when a contact opens, kept only while the grains touch. The laws rotate it into the
@@ -58,6 +59,11 @@ namespace awj::dem {
 inline constexpr int max_wall_contacts = 4;
 /// Loops over fewer grains run serially (a parallel region costs more than it saves there).
 inline constexpr index_t parallel_min_grains = 1024;
+/// Grains per block of the vector contact loop (their contacts' outputs stay in cache for the
+/// owners' sums).
+inline constexpr index_t simd_block = 64;
+/// Prefetch distance (reverse-list entries) of the gather of the other sides of the contacts.
+inline constexpr index_t reverse_prefetch = 32;
 
 namespace grain_field {
 struct angular_velocity { using type = vec3; static constexpr const char* name = "angular_velocity"; };
@@ -240,14 +246,12 @@ class Solver {
       ensure_lists();
       compute_forces(0);
     }
-    kick(0.5 * dt_s);
-    drift(dt_s);
+    kick_drift_pack(0.5 * dt_s, dt_s);  // also the packed state the contact loop reads
     if (wall_count_ > 0) move_walls(dt_s);
-    ensure_lists();
+    ensure_lists();  // a rebuild neither moves nor reorders grains: the packed state stays valid
     current_time_ = time_ + dt_s;
-    compute_forces(dt_s);
-    kick(0.5 * dt_s);
-    check_finite(dt_s);
+    evaluate_forces(dt_s, true);
+    kick_check(0.5 * dt_s);
     time_ += dt_s;
     ++step_;
   }
@@ -260,7 +264,12 @@ class Solver {
   /// the lever part n x F, the rolling torque). A second pass gathers those per grain in a fixed
   /// order (its reverse list). No grain is written by two threads, no atomics, and every sum has
   /// the same order with any thread count.
-  void compute_forces(real dt_s) {
+  void compute_forces(real dt_s) { evaluate_forces(dt_s, false); }
+
+
+ private:
+  /// compute_forces(); packed: the packed grain state was written by kick_drift_pack() of this step.
+  void evaluate_forces(real dt_s, bool packed) {
     ensure_lists();
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
@@ -274,7 +283,10 @@ class Solver {
     constexpr bool rolling = !std::is_same_v<Rolling, NoRolling>;
     // the grain state the contact loop reads, packed per grain (one or two cache lines per
     // neighbour instead of five arrays)
-    packed_.resize(static_cast<std::size_t>(n));
+    if (packed_.size() != static_cast<std::size_t>(n)) {
+      packed_.resize(static_cast<std::size_t>(n));
+      packed = false;
+    }
     packed_grain* pk = packed_.data();
     const index_t* off = hoff_.data();
     const index_t* nb = hnb_.data();
@@ -282,8 +294,7 @@ class Solver {
     const index_t* rk = rk_.data();
     contact_history* hist = hist_.data();
     char* touch = touching_.data();
-    vec3* cf_out = cforce_.data();
-    vec3* cc_out = ccross_.data();
+    contact_out* out = cout_.data();
     vec3* cm_out = rolling ? croll_.data() : nullptr;
     const bool walls = wall_count_ > 0;
     pending_count_.assign(walls ? static_cast<std::size_t>(n) : 0, 0);
@@ -296,82 +307,102 @@ class Solver {
     const bool simd = simd_capable && opt_.use_simd && detail::dem_cpu_has_avx512();
     detail::hm_batch_input batch{};
     if constexpr (simd_capable) {
-      batch = {reinterpret_cast<const double*>(pk), nb, reinterpret_cast<double*>(hist), touch, reinterpret_cast<double*>(cf_out),
-               reinterpret_cast<double*>(cc_out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
+      batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch,
+               reinterpret_cast<double*>(out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
                dt_s, max_frac, law_.kernel()};
     }
+#else
+    constexpr bool simd = false;
 #endif
+    const index_t blocks = (n + simd_block - 1) / simd_block;
+    const index_t rtotal = roff[n];
 #pragma omp parallel if (n >= parallel_min_grains)
     {
+      if (!packed) {
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+        for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+      }
+      if (simd) {
+        // the vector loop over the contacts of a block of grains (lanes filled across owners),
+        // then each owner's sums over its contacts in list order, and its walls
 #pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-      for (index_t i = 0; i < n; ++i) {
-        const packed_grain gi = pk[i];
-        const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
-        const real ri = gi.r, mi = gi.m;
-        vec3 fi = vec3::Zero(), ti = vec3::Zero();
-        bool too_deep = false;
-        bool scalar = true;
+        for (index_t blk = 0; blk < blocks; ++blk) {
+          const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
 #if AWJ_DEM_AVX512
-        if constexpr (simd_capable) {
-          if (simd) {
-            too_deep = detail::hm_grain_avx512(batch, i, off[i], off[i + 1], fi.data(), ti.data());
-            scalar = false;
-          }
-        }
+          if constexpr (simd_capable) bad = std::min(bad, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
 #endif
-        for (index_t k = off[i]; scalar && k < off[i + 1]; ++k) {
-          const packed_grain& gj = pk[nb[k]];
-          vec3 d = xi - gj.x;
-          img.apply(d);
-          const real rj = gj.r, rs = ri + rj;
-          const real r2 = d.squaredNorm();
-          if (r2 >= rs * rs) {
-            touch[k] = 0;
-            cf_out[k] = vec3::Zero();
-            cc_out[k] = vec3::Zero();
-            if constexpr (rolling) cm_out[k] = vec3::Zero();
-            continue;
-          }
-          if (!touch[k]) {
-            hist[k] = contact_history{};
-            touch[k] = 1;
-          }
-          const real dist = std::sqrt(r2);
-          const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
-          const real overlap = rs - dist;
-          if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
-          const real mj = gj.m, ms = mi + mj;
-          const real inv = 1 / (rs * ms);  // one division for R* and m*
-          contact_state c{overlap,
-                          nrm,
-                          vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
-                          wi - gj.w,
-                          ri * rj * ms * inv,
-                          mi * mj * rs * inv,
-                          0,
-                          dt_s};
-          if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
-          const contact_force cf = law_.force(c, hist[k].law);
-          const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
-          fi += cf.force_N;
-          ti -= ri * lever;
-          cf_out[k] = cf.force_N;
-          cc_out[k] = lever;
-          if constexpr (rolling) {
-            const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
-            ti += m;
-            cm_out[k] = m;
+          for (index_t i = ib; i < ie; ++i) {
+            vec3 fi = vec3::Zero(), li = vec3::Zero();
+            for (index_t k = off[i]; k < off[i + 1]; ++k) {
+              fi += out[k].force_N;
+              li += out[k].lever;
+            }
+            vec3 ti = -pk[i].r * li;
+            bool too_deep = false;
+            if (walls) impacts += wall_forces(i, pk[i].x, pk[i].v, pk[i].w, pk[i].r, pk[i].m, dt_s, slots[i], fi, ti, too_deep);
+            f[i] = fi;
+            tq[i] = ti;
+            if (too_deep) bad = std::min(bad, i);
           }
         }
-        if (walls) {
-          const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
-          impacts += nimp;
+      } else {
+#pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
+        for (index_t i = 0; i < n; ++i) {
+          const packed_grain gi = pk[i];
+          const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
+          const real ri = gi.r, mi = gi.m;
+          vec3 fi = vec3::Zero(), ti = vec3::Zero();
+          bool too_deep = false;
+          for (index_t k = off[i]; k < off[i + 1]; ++k) {
+            const packed_grain& gj = pk[nb[k]];
+            vec3 d = xi - gj.x;
+            img.apply(d);
+            const real rj = gj.r, rs = ri + rj;
+            const real r2 = d.squaredNorm();
+            if (r2 >= rs * rs) {
+              touch[k] = 0;
+              out[k] = contact_out{};
+              if constexpr (rolling) cm_out[k] = vec3::Zero();
+              continue;
+            }
+            if (!touch[k]) {
+              hist[k] = contact_history{};
+              touch[k] = 1;
+            }
+            const real dist = std::sqrt(r2);
+            const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
+            const real overlap = rs - dist;
+            if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
+            const real mj = gj.m, ms = mi + mj;
+            const real inv = 1 / (rs * ms);  // one division for R* and m*
+            contact_state c{overlap,
+                            nrm,
+                            vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
+                            wi - gj.w,
+                            ri * rj * ms * inv,
+                            mi * mj * rs * inv,
+                            0,
+                            dt_s};
+            if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
+            const contact_force cf = law_.force(c, hist[k].law);
+            const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
+            fi += cf.force_N;
+            ti -= ri * lever;
+            out[k] = {cf.force_N, lever, {0, 0}};
+            if constexpr (rolling) {
+              const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
+              ti += m;
+              cm_out[k] = m;
+            }
+          }
+          if (walls) {
+            const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
+            impacts += nimp;
+          }
+          f[i] = fi;
+          tq[i] = ti;
+          if (too_deep) bad = std::min(bad, i);
         }
-        f[i] = fi;
-        tq[i] = ti;
-        if (too_deep) bad = std::min(bad, i);
       }
       // the other side of each contact, gathered per grain in reverse-list order
 #pragma omp for schedule(static)
@@ -380,9 +411,12 @@ class Solver {
         if (b == e) continue;
         vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
         for (index_t q = b; q < e; ++q) {
+          // the owners of far contacts (the previous plane of a bed) wrote them long ago: fetch
+          // ahead (rk is read in order)
+          if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
           const index_t k = rk[q];
-          fj -= cf_out[k];
-          lj += cc_out[k];
+          fj -= out[k].force_N;
+          lj += out[k].lever;
           if constexpr (rolling) tj -= cm_out[k];
         }
         f[j] = fj;
@@ -394,6 +428,7 @@ class Solver {
     forces_valid_ = true;
   }
 
+ public:
   /// Wall impacts since the last take_impacts() (or since the start).
   std::span<const wall_impact> impacts() const noexcept { return impacts_; }
   /// Appends the wall impacts since the last call to out and forgets them.
@@ -501,8 +536,58 @@ class Solver {
     return p;
   }
 
-  void kick(real h) {
+  /// First half kick, drift (periodic wrap, largest displacement since the list build against
+  /// half the skin) and the packed grain state of the contact loop, in one pass over the grains
+  /// (the arithmetic of a kick then a drift, per grain).
+  void kick_drift_pack(real h, real dt) {
     const index_t n = static_cast<index_t>(g_.size());
+    const auto x = g_.template span<position>();
+    const auto v = g_.template span<velocity>();
+    const auto w = g_.template span<grain_field::angular_velocity>();
+    const auto f = std::as_const(g_).template span<force>();
+    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
+    const auto tq = std::as_const(g_).template span<grain_field::torque>();
+    const auto m = std::as_const(g_).template span<awj::field::mass>();
+    const auto I = std::as_const(g_).template span<grain_field::inertia>();
+    const auto rad = std::as_const(g_).template span<awj::field::radius>();
+    const vec3 g = opt_.gravity_m_s2;
+    const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
+    const std::array<bool, 3> per = opt_.box.periodic;
+    const bool any = opt_.box.any();
+    real maxd2 = 0;
+    const vec3* xr = x_ref_.data();
+    const bool have_ref = !lists_dirty_ && x_ref_.size() == static_cast<std::size_t>(n);
+    packed_.resize(static_cast<std::size_t>(n));
+    packed_grain* pk = packed_.data();
+    const minimum_image img = img_;
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
+    for (index_t i = 0; i < n; ++i) {
+      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      vec3 p = x[i] + dt * vi;
+      if (any)
+        for (int a = 0; a < 3; ++a)
+          if (per[a]) {
+            p[a] += p[a] < lo[a] ? L[a] : 0.0;
+            p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
+          }
+      v[i] = vi;
+      w[i] = wi;
+      x[i] = p;
+      pk[i] = {p, rad[i], vi, m[i], wi, 0};
+      if (have_ref) {
+        vec3 d = p - xr[i];
+        img.apply(d);
+        maxd2 = std::max(maxd2, d.squaredNorm());
+      }
+    }
+    if (!have_ref || 4 * maxd2 > skin_ * skin_) lists_dirty_ = true;
+  }
+
+  /// Second half kick and the finiteness check, in one pass.
+  void kick_check(real h) {
+    const index_t n = static_cast<index_t>(g_.size());
+    const auto x = std::as_const(g_).template span<position>();
     const auto v = g_.template span<velocity>();
     const auto w = g_.template span<grain_field::angular_velocity>();
     const auto f = std::as_const(g_).template span<force>();
@@ -511,52 +596,21 @@ class Solver {
     const auto m = std::as_const(g_).template span<awj::field::mass>();
     const auto I = std::as_const(g_).template span<grain_field::inertia>();
     const vec3 g = opt_.gravity_m_s2;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i) {
-      v[i] += h * ((f[i] + fe[i]) / m[i] + g);
-      w[i] += (h / I[i]) * tq[i];
-    }
-  }
-
-  void drift(real dt) {
-    const index_t n = static_cast<index_t>(g_.size());
-    const auto x = g_.template span<position>();
-    const auto v = std::as_const(g_).template span<velocity>();
-    const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
-    const std::array<bool, 3> per = opt_.box.periodic;
-    const bool any = opt_.box.any();
-    real maxd2 = 0;
-    const vec3* xr = x_ref_.data();
-    const bool have_ref = !lists_dirty_ && x_ref_.size() == static_cast<std::size_t>(n);
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i) {
-      vec3 p = x[i] + dt * v[i];
-      if (any)
-        for (int a = 0; a < 3; ++a)
-          if (per[a]) {
-            p[a] += p[a] < lo[a] ? L[a] : 0.0;
-            p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
-          }
-      x[i] = p;
-      if (have_ref) {
-        vec3 d = p - xr[i];
-        img_.apply(d);
-        maxd2 = std::max(maxd2, d.squaredNorm());
-      }
-    }
-    if (!have_ref || 4 * maxd2 > skin_ * skin_) lists_dirty_ = true;
-  }
-
-  void check_finite(real /*dt*/) {
-    const index_t n = static_cast<index_t>(g_.size());
-    const auto x = std::as_const(g_).template span<position>();
-    const auto v = std::as_const(g_).template span<velocity>();
-    const auto w = std::as_const(g_).template span<grain_field::angular_velocity>();
     index_t bad = std::numeric_limits<index_t>::max();
 #pragma omp parallel for schedule(static) reduction(min : bad) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i)
-      if (!(x[i].allFinite() && v[i].allFinite() && w[i].allFinite())) bad = std::min(bad, i);
+    for (index_t i = 0; i < n; ++i) {
+      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      v[i] = vi;
+      w[i] = wi;
+      // a sum is non-finite when a term is (Eigen's allFinite() is not inlined here); the rare
+      // overflow of a sum of finite terms is then sorted out below by allFinite()
+      if (!std::isfinite((x[i].sum() + vi.sum()) + wi.sum())) bad = std::min(bad, i);
+    }
     if (bad == std::numeric_limits<index_t>::max()) return;
+    for (; bad < n && x[bad].allFinite() && v[bad].allFinite() && w[bad].allFinite(); ++bad) {
+    }
+    if (bad == n) return;  // only sums of huge finite values overflowed
     const std::size_t b = static_cast<std::size_t>(bad);
     const char* what = !x[b].allFinite() ? "position" : !v[b].allFinite() ? "velocity" : "angular velocity";
     const vec3& q = !x[b].allFinite() ? x[b] : !v[b].allFinite() ? v[b] : w[b];
@@ -690,15 +744,16 @@ class Solver {
     for (std::size_t i = 0; i < n; ++i) roff_[i + 1] += roff_[i];
     rk_.resize(p);
     rown_.resize(p);
+    hown_.resize(p);
     rfill_.assign(roff_.begin(), roff_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       for (index_t k = hoff_[i]; k < hoff_[i + 1]; ++k) {
         const std::size_t q = static_cast<std::size_t>(rfill_[static_cast<std::size_t>(hnb_[static_cast<std::size_t>(k)])]++);
         rk_[q] = k;
         rown_[q] = static_cast<index_t>(i);
+        hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
       }
-    cforce_.resize(p);
-    ccross_.resize(p);
+    cout_.resize(p);
     if constexpr (!std::is_same_v<Rolling, NoRolling>) croll_.resize(p);
   }
 
@@ -802,9 +857,17 @@ class Solver {
     vec3 w;
     real pad;
   };
+  /// Per contact: the force on the owner and n x F, one 64-byte line (the gather of the other
+  /// sides reads one line per contact).
+  struct alignas(64) contact_out {
+    vec3 force_N = vec3::Zero();
+    vec3 lever = vec3::Zero();
+    real pad[2] = {0, 0};
+  };
   static constexpr bool simd_capable = [] {
     if constexpr (std::is_same_v<Law, HertzMindlin> && std::is_same_v<Rolling, NoRolling>)
-      return sizeof(contact_history) == 3 * sizeof(real) && sizeof(packed_grain) == 12 * sizeof(real) && sizeof(vec3) == 3 * sizeof(real);
+      return sizeof(contact_history) == 3 * sizeof(real) && sizeof(packed_grain) == 12 * sizeof(real) && sizeof(vec3) == 3 * sizeof(real) &&
+             sizeof(contact_out) == 8 * sizeof(real);
     else
       return false;
   }();
@@ -818,8 +881,10 @@ class Solver {
   neighbour::CSR lists_;                       // full lists from the search (scratch)
   std::vector<index_t> hoff_, hnb_;            // half lists (owner = lower id)
   std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
+  std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
   std::vector<packed_grain> packed_;
-  std::vector<vec3> cforce_, ccross_, croll_;  // per contact: F on the owner, n x F, rolling torque
+  std::vector<contact_out> cout_;
+  std::vector<vec3> croll_;  // per contact: rolling torque on the owner
   std::vector<index_t> id_index_;
   std::vector<contact_history> hist_, old_hist_;
   std::vector<char> touching_, old_touch_;
