@@ -151,6 +151,85 @@ inline std::vector<vec3> mesh_wall_points(const geometry::TriangleMesh& mesh, re
   return out;
 }
 
+/// Boundary particles behind a surface of revolution about the z axis, `layers` deep, at a
+/// uniform spacing of about dx (one particle per dx^3 of wall, as the solver's wall mass
+/// rho0 dx^3 assumes). The surface is the polyline `profile` of (r, z) points in the order the
+/// fluid flows (z increasing or not), rotated about the axis; the wall material lies on the side
+/// of n = (t_z, -t_r) of each segment's unit tangent t, i.e. away from the axis for a profile
+/// running toward +z (a nozzle's cone and tube). Each segment of length L gets round(L / dx)
+/// rings per layer, at arc positions (i + 1/2) L / n and normal offsets (k + 1/2) dx; a ring of
+/// radius r holds round(2 pi r / dx) particles, every other ring rotated by half a spacing. Where the
+/// wall's edge sticks into the fluid (a nozzle's cone/tube junction) the two segments' layers
+/// overlap behind the edge, so each layer's line ends where it meets the other's, on the
+/// bisector; at a re-entrant corner (the
+/// chamber/cone junction) they diverge and the fan between them is filled, about dx apart along
+/// each layer's arc. A triangle mesh of the same surface (mesh_wall_points) oversamples long, thin
+/// faces (up to 4x the density near the cone's rim), which is why this exists.
+inline std::vector<vec3> revolution_wall_points(const std::vector<std::array<real, 2>>& profile, real dx, int layers) {
+  require_positive("wall dx_m", dx);
+  if (layers < 1 || layers > 10) throw invalid_argument("wall layers", layers, "[1, 10]");
+  if (profile.size() < 2) throw invalid_argument("revolution wall profile points", profile.size(), ">= 2");
+  for (const auto& q : profile)
+    if (!(q[0] >= 0) || !std::isfinite(q[0]) || !std::isfinite(q[1])) throw invalid_argument("revolution wall profile radius r_m", q[0], "finite, >= 0");
+  constexpr real two_pi = 6.283185307179586;
+  std::vector<vec3> out;
+  long ring = 0;
+  auto add_ring = [&](real r, real z) {
+    if (r < 0.25 * dx) return;
+    const long n = std::max(1L, std::lround(two_pi * r / dx));
+    const real ph = (ring++ % 2) ? 0.5 : 0.0;
+    for (long i = 0; i < n; ++i) {
+      const real a = two_pi * (static_cast<real>(i) + ph) / static_cast<real>(n);
+      out.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+  };
+  const std::size_t ns = profile.size() - 1;
+  std::vector<std::array<real, 2>> tang(ns);
+  std::vector<real> len(ns);
+  for (std::size_t s = 0; s < ns; ++s) {
+    const real dr = profile[s + 1][0] - profile[s][0], dz = profile[s + 1][1] - profile[s][1];
+    len[s] = std::hypot(dr, dz);
+    if (!(len[s] > 0)) throw invalid_argument("revolution wall profile segment length", len[s], "> 0");
+    tang[s] = {dr / len[s], dz / len[s]};
+  }
+  // turn at vertex s (between segments s-1 and s): t_{s-1} x t_s < 0 turns toward the wall side,
+  // an edge of the wall sticking into the fluid (the cone/tube junction): the segments' layers
+  // overlap behind it, and each ends on the bisector; > 0 is a re-entrant corner
+  // (the chamber/cone junction), where the layers diverge and the fan between them is filled.
+  auto turn = [&](std::size_t s) { return tang[s - 1][0] * tang[s][1] - tang[s - 1][1] * tang[s][0]; };
+  auto angle = [&](std::size_t s) {
+    return std::atan2(std::abs(turn(s)), tang[s - 1][0] * tang[s][0] + tang[s - 1][1] * tang[s][1]);
+  };
+  for (std::size_t s = 0; s < ns; ++s)
+    for (int k = 0; k < layers; ++k) {
+      // the layer's line ends where it meets the neighbour's on the bisector: off tan(angle / 2)
+      // short of the vertex at an edge, at the vertex at a re-entrant corner
+      const real off = (k + 0.5) * dx;
+      const real lo = s > 0 && turn(s) < 0 ? off * std::tan(0.5 * angle(s)) : 0;
+      const real hi = len[s] - (s + 1 < ns && turn(s + 1) < 0 ? off * std::tan(0.5 * angle(s + 1)) : 0);
+      if (!(hi > lo)) continue;
+      const long m = std::max(1L, std::lround((hi - lo) / dx));
+      for (long i = 0; i < m; ++i) {
+        const real u = lo + (static_cast<real>(i) + 0.5) * (hi - lo) / static_cast<real>(m);
+        add_ring(profile[s][0] + u * tang[s][0] + off * tang[s][1], profile[s][1] + u * tang[s][1] - off * tang[s][0]);
+      }
+    }
+  for (std::size_t s = 1; s < ns; ++s) {
+    const real cr = turn(s), ang = angle(s);
+    if (!(cr > 0) || ang < 1e-6) continue;
+    const real a0 = std::atan2(-tang[s - 1][0], tang[s - 1][1]);  // angle of n = (t_z, -t_r) in the (r, z) plane
+    for (int k = 0; k < layers; ++k) {
+      const real off = (k + 0.5) * dx;
+      const long extra = std::lround(ang * off / dx);
+      for (long e = 1; e <= extra; ++e) {
+        const real a = a0 + ang * static_cast<real>(e) / static_cast<real>(extra + 1);
+        add_ring(profile[s][0] + off * std::cos(a), profile[s][1] + off * std::sin(a));
+      }
+    }
+  }
+  return out;
+}
+
 /// A circular (3D) or slot (2D: a segment of half-width radius) inlet. Particles are emitted on a
 /// square lattice of spacing dx over the disc at `centre`, move at the prescribed speed along
 /// `direction` through a buffer of `buffer_layers` layers (their velocity and density imposed:
@@ -174,13 +253,25 @@ struct CircularInlet {
   int buffer_layers = 0;    ///< 0: enough layers to cover the kernel support
 };
 
-/// Particles of kind fluid outside [lo, hi] are removed and counted.
+/// Particles of kind fluid outside [lo, hi] are removed and counted. With max_radius_m > 0 the
+/// box is also cut to a cylinder: particles farther than max_radius_m from the line through the
+/// box centre along its last axis (z in 3D, y in 2D) are removed too (an axisymmetric domain, e.g.
+/// a nozzle, without the corners of its bounding box).
 template <int Dim>
 struct OutflowBox {
   vec<Dim> lo, hi;
+  real max_radius_m = 0;  ///< 0: no radial limit
   bool contains(const vec<Dim>& x) const noexcept {
     for (int a = 0; a < Dim; ++a)
       if (!(x[a] >= lo[a] && x[a] <= hi[a])) return false;
+    if (max_radius_m > 0) {
+      real r2 = 0;
+      for (int a = 0; a + 1 < Dim; ++a) {
+        const real d = x[a] - 0.5 * (lo[a] + hi[a]);
+        r2 += d * d;
+      }
+      if (!(r2 <= max_radius_m * max_radius_m)) return false;
+    }
     return true;
   }
 };
