@@ -25,6 +25,12 @@ if(AWJ_BUILD_TESTS)
     set_tests_properties("example: nozzle_mixing --quick (one-way) writes its summary"
                          "example: nozzle_mixing --fidelity reduced writes its summary"
                          PROPERTIES LABELS example TIMEOUT 300)
+    # The two-way rung's smoke test (SPH window with cone and tube walls, penalty coupling; about
+    # 5 s of CPU): it must finish and print no "nan" (no grain leaves in so short a run: "n/a").
+    add_test(NAME "example: nozzle_mixing --quick --fidelity two-way writes its summary and prints no nan"
+             COMMAND nozzle_mixing --quick --fidelity two-way --quiet --frames 0 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/nozzle_two_way)
+    set_tests_properties("example: nozzle_mixing --quick --fidelity two-way writes its summary and prints no nan"
+                         PROPERTIES LABELS "example;slow" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1 FAIL_REGULAR_EXPRESSION "[^a-z]nan[^a-z]")
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
     # them writes the same outputs (issue 11; docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts and wear happen in both halves.

@@ -59,8 +59,11 @@ int main(int argc, char** argv) try {
   // grain enters the jet (docs/validation.md, nozzle section)
   c.two_way_us = args.number("--two-way-us", 50.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 300.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
-  c.two_way_coupling = args.text("--two-way-coupling", "drag", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
+  c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});
+  c.two_way_walls = args.text("--two-way-walls", "cone-tube", "two-way: SPH wall particles on the cone and the window's tube, the tube only, or none",
+                              {"cone-tube", "tube", "none"});
+  c.wall_radius_mm = args.number("--two-way-radius-mm", 0.0, "two-way: radius of the SPH domain (cone walls inside it, water beyond it removed); 0: the chamber's", 0.0, 50.0);
   c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at the junction at 30 m/s, 400 us");
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.out = args.text("--out", "out/nozzle_mixing", "output folder");

@@ -35,7 +35,9 @@ struct nozzle_case {
   std::string out = "out/nozzle_mixing";
   // two-way rung (two_way.hpp)
   double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 50, tail_us = 300;
-  std::string two_way_coupling = "drag";
+  std::string two_way_coupling = "penalty";
+  std::string two_way_walls = "cone-tube";
+  double wall_radius_mm = 0;
   // checkpoint / restart (docs/reliability.md): checkpoints go to <out>/checkpoint-<step>.ckpt
   long long checkpoint_every = 0, stop_after_steps = 0;
   std::string restart;
@@ -71,6 +73,9 @@ inline stats describe(std::vector<double> v) {
   s.p10 = q(0.1), s.p50 = q(0.5), s.p90 = q(0.9);
   return s;
 }
+/// A number for the stdout summary line: "n/a" when there is none (no grain of that class exited;
+/// summary.json writes null for the same value).
+inline std::string num_text(double v) { return std::isfinite(v) ? io::csv_table::format(v) : std::string("n/a"); }
 inline io::json_object to_json(const stats& s) {
   io::json_object o;
   o.set("mean", s.mean).set("p10", s.p10).set("p50", s.p50).set("p90", s.p90).set("count", static_cast<long long>(s.n));
@@ -367,8 +372,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     wear.save_regions_csv(out / "wear_regions.csv");
     traj.save(out / "trajectories.csv");
     wear_hist.save(out / "wear_history.csv");
-    line = "one-way: " + std::to_string(tracker.exits().size()) + " grains left at " + io::csv_table::format(sa.mean) +
-           " m/s mean (class a " + io::csv_table::format(sa_a.mean) + ", class b " + io::csv_table::format(sa_b.mean) +
+    line = "one-way: " + std::to_string(tracker.exits().size()) + " grains left at " + num_text(sa.mean) +
+           " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) +
            "); deepest wear in " + (worn ? walls.region_names[static_cast<std::size_t>(walls.region_of(fmax))] : std::string("none"));
   } else if (c.fidelity == "two-way") {
     two_way_options o;
@@ -379,6 +384,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     o.tail_us = c.end_us > 0 ? c.end_us - c.spinup_us - c.two_way_us : c.tail_us;
     if (o.tail_us < 0) throw invalid_argument("--end-us", c.end_us, ">= --spinup-us + --two-way-us = " + io::csv_table::format(c.spinup_us + c.two_way_us));
     o.coupling = c.two_way_coupling;
+    o.walls = c.two_way_walls;
+    o.wall_radius_mm = c.wall_radius_mm;
     if (c.two_way_coupling == "penalty") line = run_two_way(c, o, coupling::SphDemPenalty{}, nz, j, ode, s, profile);
     else line = run_two_way(c, o, coupling::SphDemDrag<coupling::SchillerNaumann>{}, nz, j, ode, s, profile);
   } else {

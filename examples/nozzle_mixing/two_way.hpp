@@ -34,9 +34,13 @@ struct water_source {
   const Water* water = nullptr;
 };
 /// "In the water": the Shepard sum sum_j V_j W_j of the SPH water at x is at least 1/2 (the point
-/// is at least half inside the water), or the prescribed field says water.
+/// is at least half inside the water), or a water particle is in contact reach of a grain centred
+/// at x (within contact_reach_m: the largest grain radius plus the penalty's dx/2; a resolved grain
+/// pushes the water out of its own volume, so the Shepard sum at its centre stays small however
+/// deep in the jet it is), or the prescribed field says water.
 struct in_water_test {
   const water_source* src;
+  real contact_reach_m = 0;
   bool operator()(const vec3& x) const {
     if (!src->water) return src->field->sample(x).water;
     const Water& w = *src->water;
@@ -44,12 +48,15 @@ struct in_water_test {
     const auto rho = w.densities();
     const auto kd = w.kinds();
     const auto& K = w.kernel();
-    const real h = w.smoothing_length_m();
+    const real h = w.smoothing_length_m(), reach2 = contact_reach_m * contact_reach_m;
     real sw = 0;
+    bool touch = false;
     w.search().for_each_neighbour_of_point(x, w.support_radius_m(), [&](index_t j, const vec3&, real r2) {
-      if (kd[j] == static_cast<std::uint8_t>(sph::kind::fluid)) sw += m[j] / rho[j] * K.W(std::sqrt(r2), h);
+      if (kd[j] != static_cast<std::uint8_t>(sph::kind::fluid)) return;
+      sw += m[j] / rho[j] * K.W(std::sqrt(r2), h);
+      touch = touch || r2 < reach2;
     });
-    return sw >= 0.5;
+    return touch || sw >= 0.5;
   }
 };
 /// Phase B bookkeeping after each step: re-index the SPH water (inflow and outflow changed it),
@@ -92,8 +99,9 @@ inline double smallest_grain_dt(const dem::injector_options& io, double jet_spee
 
 struct two_way_options {
   double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 50, tail_us = 300;
-  std::string coupling = "drag";
-  bool tube_walls = true;
+  std::string coupling = "penalty";
+  std::string walls = "cone-tube";
+  double wall_radius_mm = 0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
   int substeps = 4;
 };
 
@@ -119,6 +127,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   const auto walls = wall_only(nz);
   const dem::injector_options io = garnet_feed(c, nz);
   const double dt_cap = smallest_grain_dt(io, j.speed_m_s);
+  const double contact_reach = 0.5 * io.sizes.max_diameter_m + 0.5e-6 * o.dx_um;  // largest grain radius + the penalty's dx/2
 
   wear::WearMap<wear::Finnie1960> wear(walls, wear::Finnie1960(units::GPa(c.flow_stress_GPa)));
   coupling::nozzle_tracker_params tp;
@@ -158,7 +167,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // ---- A: one-way spin-up
   auto grains = Grains(nozzle_dem(walls, j.speed_m_s), 1);
   Simulation simA(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)), OneWay(field, {}),
-                  Tracker(wear, in_water_test{&ws}, tp));
+                  Tracker(wear, in_water_test{&ws, contact_reach}, tp));
   simA.set_max_dt(dt_cap);
   simA.run(t_a, [&](auto& sm) { grains_out(sm); prog.update(t_off + sm.time_s(), steps_total + sm.steps(), 0, "A one-way, grains " + std::to_string(sm.dem().size())); }, frame_dt);
   steps_total += simA.steps();
@@ -192,22 +201,42 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
           if (std::hypot(u, w) < r_jet) water.add_fluid_particle(vec3(u, w, z), vec3(0, 0, j.speed_m_s));
         }
   }
+  // SPH walls (Adami et al. 2012 boundary particles) on the
+  // converging cone and on the tube part of the window: the water a grain deflects runs down the
+  // cone into the tube, as in the nozzle, instead of leaving through a wall that is not there (the
+  // first version had walls on the tube only, and water deflected into the cone was crushed
+  // against the back of the tube's wall particles at the cone/tube junction: the 55 us stop).
+  // The cylindrical chamber wall and the roof get none: they are 2.3 mm from the 0.33 mm jet and
+  // water reaching them is removed there (an absorbing boundary: the outflow cylinder below), at
+  // about 3x fewer wall particles than walling the chamber too.
+  // The wall particles are laid on the surface of revolution (sph::revolution_wall_points: one
+  // per dx^3, as the solver's wall mass assumes; the triangle mesh's long thin cone faces gave up
+  // to 4x that density). Two layers: at h = 1.3 dx the support is 2.6 dx, and a fluid particle
+  // kept dx/2 from the surface sees the third layer (3 dx away) not at all.
+  const double r_tube = np.tube_diameter_m / 2, R_ch = np.chamber_diameter_m / 2;
+  const double r_dom = o.wall_radius_mm > 0 ? std::min(R_ch, o.wall_radius_mm * 1e-3) : R_ch;  // SPH domain radius
+  const int wall_layers = 2;
   std::size_t sph_wall_particles = 0;
-  if (o.tube_walls) {
-    geometry::TriangleMesh tube;
-    tube.vertices = walls.vertices;
-    tube.region_names = walls.region_names;
-    for (index_t f = 0; f < walls.num_faces(); ++f)
-      if (walls.region_of(f) == geometry::Nozzle::tube && walls.centroid(f).z() < z_w + 3 * dx) {
-        tube.triangles.push_back(walls.triangles[static_cast<std::size_t>(f)]);
-        tube.region.push_back(geometry::Nozzle::tube);
-      }
-    const auto pts = sph::mesh_wall_points(tube, dx, st.wall_layers > 0 ? st.wall_layers : layers);
+  if (o.walls != "none") {
+    const double tan_half = std::tan(np.cone_angle_rad / 2);
+    std::vector<std::array<real, 2>> prof;
+    if (o.walls == "cone-tube") {
+      // from the domain radius (plus the wall's depth, so the fluid at the domain's rim still sees
+      // a full wall) down the cone to the tube
+      const double r0 = std::min(R_ch, r_dom + wall_layers * dx);
+      prof.push_back({r0, nz.z_tube_start_m - (r0 - r_tube) / tan_half});
+    }
+    prof.push_back({r_tube, nz.z_tube_start_m});
+    prof.push_back({r_tube, z_w + (wall_layers + 1) * dx});
+    const auto pts = sph::revolution_wall_points(prof, dx, wall_layers);
     water.add_wall_particles(pts);
     sph_wall_particles = pts.size();
   }
-  const double R2 = np.chamber_diameter_m / 2 + 2 * dx;
-  water.set_outflow(sph::OutflowBox<3>{vec3(-R2, -R2, nz.z_chamber_top_m - (layers + 2) * dx), vec3(R2, R2, z_w)});
+  // outflow: past the window's end, above the roof, or beyond the domain radius (the chamber
+  // wall's by default)
+  sph::OutflowBox<3> ob{vec3(-r_dom, -r_dom, nz.z_chamber_top_m - (layers + 2) * dx), vec3(r_dom, r_dom, z_w)};
+  ob.max_radius_m = r_dom;
+  water.set_outflow(ob);
 
   // water sampling over the second half of the window: axial speed in 1 mm bins, and in the last
   // mm before the window's end
@@ -217,12 +246,33 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   double exit_sum = 0;
   long long exit_count = 0;
   std::size_t max_fluid = 0;
+  io::csv_table series({"t_window_us", "exit_water_speed_m_s", "exit_particles", "fluid_particles", "removed_water_kg", "grains_in_water",
+                        "min_density_ratio", "max_density_ratio"});
   auto water_out = [&](auto& sm) {
     const auto& w = sm.sph();
     const auto x = w.positions();
     const auto v = w.velocities();
     const auto kd = w.kinds();
     max_fluid = std::max(max_fluid, w.fluid_count());
+    {
+      // the window's time series: is its exit flow steady, and how many grains are in the water
+      double es = 0, rmin = 1e300, rmax = 0;
+      long long ec = 0;
+      const auto rho = w.densities();
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        if (kd[k] != static_cast<std::uint8_t>(sph::kind::fluid)) continue;
+        if (x[k].z() > z_w - 1e-3) es += v[k].z(), ++ec;
+        rmin = std::min(rmin, rho[k]), rmax = std::max(rmax, rho[k]);
+      }
+      const auto& g = sm.dem().grains();
+      const auto xg = g.template span<field::position<3>>();
+      const auto& iw = sm.template coupling<2>().in_water;
+      long long in_w = 0;
+      for (const auto& q : xg) in_w += iw(q) ? 1 : 0;
+      const double rho0 = w.eos().reference_density();
+      series.row({units::to_us(sm.time_s()), ec ? es / static_cast<double>(ec) : NAN, static_cast<double>(ec), static_cast<double>(w.fluid_count()),
+                  w.removed_mass_kg(), static_cast<double>(in_w), rmin / rho0, rmax / rho0});
+    }
     if (sm.time_s() >= 0.5 * t_b)
       for (std::size_t k = 0; k < x.size(); ++k) {
         if (kd[k] != static_cast<std::uint8_t>(sph::kind::fluid)) continue;
@@ -252,7 +302,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   auto gB = std::move(simA.dem());
   gB.set_max_substeps(o.substeps);
   Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange),
-                  wet_marker{in_water_test{&ws}, {}}, std::move(simA.template coupling<2>()));
+                  wet_marker{in_water_test{&ws, contact_reach}, {}}, std::move(simA.template coupling<2>()));
   ws.water = &simB.sph();
   simB.sph().update_search();
   const double water_interval = t_b / std::max(4, c.frames);
@@ -346,11 +396,11 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   wear.save_vtp(out / "wall_wear.vtp");
   wear.save_regions_csv(out / "wear_regions.csv");
   traj.save(out / "trajectories.csv");
+  series.save(out / "window_series.csv");
   return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um): " + std::to_string(tracker.exits().size()) +
-         " grains left at " + io::csv_table::format(sa.mean) + " m/s mean (class a " + io::csv_table::format(sa_a.mean) + ", class b " +
-         io::csv_table::format(sa_b.mean) + ", " + std::to_string(wet.size()) + " wet in the window at " + io::csv_table::format(sa_w.mean) +
-         "); window water " + io::csv_table::format(exit_count ? exit_sum / static_cast<double>(exit_count) : NAN) +
-         " m/s; deepest wear in " + region;
+         " grains left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) + ", " +
+         std::to_string(wet.size()) + " wet in the window at " + num_text(sa_w.mean) + "); window water " +
+         num_text(exit_count ? exit_sum / static_cast<double>(exit_count) : NAN) + " m/s; deepest wear in " + region;
 }
 
 }  // namespace nozzle_detail
