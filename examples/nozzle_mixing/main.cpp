@@ -9,7 +9,7 @@
 //   one-way : DEM grains injected through the side inlet into a prescribed water jet (drag,
 //             walls of the nozzle mesh, Finnie wear of every wall impact)
 //   two-way : SPH water + DEM grains coupled both ways in a window (chamber to 3 mm into the
-//             tube, 50 us) between a one-way spin-up and a one-way tail (two_way.hpp)
+//             tube, 100 us) between a one-way spin-up and a one-way tail (two_way.hpp)
 // Outputs in --out: summary.json, axial_profile.csv, trajectories.csv, grains_*.vtu + grains.pvd,
 // wall_wear.vtp (wear depth per face), wear_regions.csv, axial_profile.png.
 #include <algorithm>
@@ -55,9 +55,9 @@ int main(int argc, char** argv) try {
   c.dx_um = args.number("--dx-um", 55.0, "two-way: SPH particle spacing (6 across the 0.33 mm jet at 55)", 20.0, 200.0);
   c.window_mm = args.number("--window-mm", 3.0, "two-way: how far the SPH window reaches into the focusing tube", 0.5, 76.0);
   c.spinup_us = args.number("--spinup-us", 400.0, "two-way: one-way spin-up before the SPH window (grains cross the chamber)", 0.0, 1e5);
-  // 50 us: at 55 um the SPH breaks its density band about 55 us into the window, after the first
-  // grain enters the jet (docs/validation.md, nozzle section)
-  c.two_way_us = args.number("--two-way-us", 50.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
+  // 100 us: measured stable with the cone walls and the penalty coupling, 362 s of CPU in all
+  // (docs/validation.md, nozzle section; the session-2 window, drag and no cone walls, broke at 55 us)
+  c.two_way_us = args.number("--two-way-us", 100.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 300.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
   c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});

@@ -98,7 +98,7 @@ inline double smallest_grain_dt(const dem::injector_options& io, double jet_spee
 }
 
 struct two_way_options {
-  double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 50, tail_us = 300;
+  double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 100, tail_us = 300;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
   double wall_radius_mm = 0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
@@ -210,8 +210,8 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // water reaching them is removed there (an absorbing boundary: the outflow cylinder below), at
   // about 3x fewer wall particles than walling the chamber too.
   // The wall particles are laid on the surface of revolution (sph::revolution_wall_points: one
-  // per dx^3, as the solver's wall mass assumes; the triangle mesh's long thin cone faces gave up
-  // to 4x that density). Two layers: at h = 1.3 dx the support is 2.6 dx, and a fluid particle
+  // per dx^3, as the solver's wall mass assumes; the triangle mesh's long thin cone faces gave
+  // about twice that density). Two layers: at h = 1.3 dx the support is 2.6 dx, and a fluid particle
   // kept dx/2 from the surface sees the third layer (3 dx away) not at all.
   const double r_tube = np.tube_diameter_m / 2, R_ch = np.chamber_diameter_m / 2;
   const double r_dom = o.wall_radius_mm > 0 ? std::min(R_ch, o.wall_radius_mm * 1e-3) : R_ch;  // SPH domain radius

@@ -164,7 +164,8 @@ inline std::vector<vec3> mesh_wall_points(const geometry::TriangleMesh& mesh, re
 /// bisector; at a re-entrant corner (the
 /// chamber/cone junction) they diverge and the fan between them is filled, about dx apart along
 /// each layer's arc. A triangle mesh of the same surface (mesh_wall_points) oversamples long, thin
-/// faces (up to 4x the density near the cone's rim), which is why this exists.
+/// faces (the Table 1 cone and tube at dx = 80 um, 3 layers: 46 816 points where the wall holds
+/// about 24 000 dx^3), which is why this exists.
 inline std::vector<vec3> revolution_wall_points(const std::vector<std::array<real, 2>>& profile, real dx, int layers) {
   require_positive("wall dx_m", dx);
   if (layers < 1 || layers > 10) throw invalid_argument("wall layers", layers, "[1, 10]");
