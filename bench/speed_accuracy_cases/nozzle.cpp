@@ -5,8 +5,8 @@
 //             side inlet's junction at 30 m/s (the example's --quick settings), at several mesh
 //             resolutions (nodes around the axis) and simulated times (how many grains leave)
 //   two-way : the example's --fidelity two-way (two_way.hpp): one-way spin-up 400 us, then an
-//             SPH-DEM window (SPH water from the orifice exit to 3 mm into the tube, drag coupling)
-//             of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
+//             SPH-DEM window (SPH water from the orifice exit to 3 mm into the tube, cone and tube
+//             walls, penalty coupling: the example's defaults since session 3) of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
 //             two-way defaults); at SPH spacings of 80 um (4 particles across the 0.33 mm jet) and
 //             55 um (6 across, the example's default; full run only)
 // Errors: grain exit speed against the study's part-a grains (542 m/s, awj-study.md) and against
@@ -122,7 +122,7 @@ void nozzle_mixing_case(awj::io::csv_table& t, bool quick, const std::string& sc
     const std::string name = "dx " + fmt(dx) + " um window 50 us";  // no comma: a CSV field
     try {
       const double wall = median_wall_s(1, [&] { r = run("two-way", 24, 0, scratch + "/nozzle_two_way", w); });
-      rows.push_back({"two-way SPH-DEM window (drag)", name, wall, r});
+      rows.push_back({"two-way SPH-DEM window (penalty)", name, wall, r});
       note(("nozzle two-way " + name).c_str(), wall);
     } catch (const awj::instability_error& e) {  // charted as missing, said on stderr
       std::fprintf(stderr, "[speed_accuracy] nozzle two-way %s: stopped by the detector: %s\n", name.c_str(), e.what());
