@@ -11,6 +11,7 @@
 #include <awj/sph.hpp>
 #include <cmath>
 #include <random>
+#include <string>
 
 using namespace awj;
 using namespace awj::sph;
@@ -35,9 +36,18 @@ void BM_sph_step(benchmark::State& state) {
   sim.step();  // warm-up: lists sized, particles in cell order
   const double n = static_cast<double>(sim.size());
   double pairs = 0;
+  sim.enable_phase_timers();
   for (auto _ : state) {
     sim.step();
     pairs += static_cast<double>(sim.neighbour_pairs());
+  }
+  // per-phase times per step (docs/performance.md): wall, and the master thread's CPU time
+  // (with one thread the phase's whole cost, free of the other tenants of a loaded machine)
+  const PhaseTimes& t = sim.phase_times();
+  for (int p = 0; p < static_cast<int>(phase::count); ++p) {
+    const std::string name = phase_name(static_cast<phase>(p));
+    state.counters["cpu_ms_" + name] = 1e3 * t.cpu_s[static_cast<std::size_t>(p)] / static_cast<double>(t.steps);
+    state.counters["wall_ms_" + name] = 1e3 * t.wall_s[static_cast<std::size_t>(p)] / static_cast<double>(t.steps);
   }
   state.counters["particles"] = n;
   state.counters["neighbours_per_particle"] = static_cast<double>(sim.neighbour_pairs()) / n;

@@ -26,8 +26,11 @@
 // results do not depend on the number of threads.
 #pragma once
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <cstdio>
 #include <limits>
 #include <span>
@@ -96,6 +99,20 @@ using ParticleStore =
         field::saved_position<Dim>, field::saved_velocity<Dim>, field::saved_density>;
 
 enum class integrator { symplectic, predictor_corrector };
+
+/// Phases of a step timed by Solver::enable_phase_timers (docs/performance.md, SPH).
+enum class phase : int { time_step, integrate, boundary, search, lists, density, walls, forces, detector, count };
+inline constexpr const char* phase_name(phase p) noexcept {
+  constexpr const char* names[] = {"time_step", "integrate", "boundary", "search", "lists", "density", "walls", "forces", "detector"};
+  return names[static_cast<int>(p)];
+}
+/// Accumulated time per phase: wall time and the CPU time of the calling (master) thread, which
+/// with one thread is the phase's whole CPU cost and does not count the other tenants of a loaded
+/// machine.
+struct PhaseTimes {
+  std::array<double, static_cast<int>(phase::count)> wall_s{}, cpu_s{};
+  std::int64_t steps = 0;
+};
 enum class density_mode { continuity, summation };
 
 template <int Dim>
@@ -336,13 +353,17 @@ class Solver {
 
   /// One step of the stable size.
   real step() {
+    tick_start();
     const real dt = stable_dt();
+    tick(phase::time_step);
     advance(dt);
     return dt;
   }
   /// One step of a user-chosen size; a step above stable_dt() is refused.
   void step(real dt_s) {
+    tick_start();
     const real lim = stable_dt();
+    tick(phase::time_step);
     if (!(dt_s > 0) || !(dt_s <= lim * (1 + 1e-12)))
       throw invalid_argument("time step dt_s", dt_s, "(0, stable_dt() = " + awj::detail::to_text(lim) + "] s (CFL, force and viscous limits)");
     advance(dt_s);
@@ -409,6 +430,11 @@ class Solver {
   std::size_t present_count() const { return P_.size() - count_kind(kind::wall); }
   /// Design mass flow of inlet k [kg/s] (particle mass times emission rate).
   real inlet_mass_flow_kg_s(std::size_t k = 0) const { return inlets_.at(k).mass_flow; }
+  /// Per-phase timers (off by default; a few clock reads per step when on): where a step's time
+  /// goes, for the benchmark and profiling. phase_times() accumulates from the last reset.
+  void enable_phase_timers(bool on = true) noexcept { timing_ = on; }
+  const PhaseTimes& phase_times() const noexcept { return times_; }
+  void reset_phase_times() noexcept { times_ = {}; }
   /// Neighbour pairs (directed) of the last force evaluation.
   index_t neighbour_pairs() const noexcept { return csr_.total(); }
 
@@ -568,8 +594,11 @@ class Solver {
     }
     make_ghosts();
     build_search();
+    pack_kind_factors();
+    tick(phase::search);
     search_.neighbour_lists(K_.support(s_.h_m), csr_);
-    pack_wall_factors();
+    build_half_lists(K_.support(s_.h_m));
+    tick(phase::lists);
   }
   void finish_evaluation() {
     // drop the periodic images (and index the real particles again for point queries)
@@ -610,7 +639,8 @@ class Solver {
         if (kd[i] == FL) { rho[i] = drho[i]; drho[i] = 0; }
     } else {
       pack_volumes();
-      run_blocks(n, [&](index_t b, index_t e) { continuity_block(b, e); });
+      zero_rates<true, false>();
+      run_slabs([&](index_t b, index_t e) { continuity_block(b, e); });
     }
   }
 
@@ -677,24 +707,147 @@ class Solver {
     if constexpr (Continuity) pack_volumes();
     pack_pressure_terms();
     const bool extras = s_.kinematic_viscosity_m2_s > 0 || s_.xsph_epsilon > 0;
-    if (extras) run_blocks(n, [&](index_t b, index_t e) { force_block<Continuity, true>(b, e); });
-    else run_blocks(n, [&](index_t b, index_t e) { force_block<Continuity, false>(b, e); });
+    zero_rates<Continuity, true>();
+    if (extras) run_slabs([&](index_t b, index_t e) { force_block<Continuity, true>(b, e); });
+    else run_slabs([&](index_t b, index_t e) { force_block<Continuity, false>(b, e); });
+    // gravity and the XSPH coefficient on the fluid; no rates on the other particles
+    auto acc = P_.template span<field::acceleration<Dim>>();
+    auto xs = P_.template span<field::xsph<Dim>>();
+    const auto kd = P_.template span<field::kind>();
+    const point g = s_.gravity_m_s2;
+    const real eps = s_.xsph_epsilon;
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      if (kd[i] == static_cast<std::uint8_t>(kind::fluid)) {
+        acc[i] += g;
+        xs[i] *= eps;
+      } else {
+        acc[i] = point::Zero();
+        xs[i] = point::Zero();
+      }
+    }
   }
 
   // ---- the pair loops (continuity, forces) ----
-  // Each fluid particle gathers from its full list in list order, so a particle's sums are the
-  // same whatever the number of threads. Per-particle factors are packed once per pass (1/rho,
-  // p/rho^2, a 0/1 "not a wall" factor with the periodic images resolved), so that the pair loop
-  // has no branch, no division except the one of the artificial viscosity, and vectorises
-  // (omp simd; an AVX-512 copy is used when the CPU has it).
+  // Half lists: each interacting pair once, with the term of both particles computed in the same
+  // visit (i gets its sum in registers, j by a scatter). The pair (i, j) is owned by the particle
+  // of the lower slab (slabs: layers of width >= the list radius across the longest axis, so a
+  // pair spans one slab or two neighbouring ones), by the lower index within a slab. Slabs run in
+  // two colours, even then odd: two slabs of one colour never write to the same particle, and each
+  // slab is one task, its particles in a fixed order. Every particle's sums are then accumulated
+  // in the same order whatever the number of threads (results bit-identical), with no atomics.
+  // Per-particle factors are packed once per pass (1/rho, p/rho^2, a 0/1 "not a wall" factor and
+  // a 0/1 "fluid" factor with the periodic images resolved), so that the pair loop has no branch,
+  // no division except the one of the artificial viscosity, and vectorises (omp simd: the scatter
+  // is safe because the neighbours in one list are distinct; an AVX-512 copy is used when the CPU
+  // has it).
 
-  // 1 for neighbours that are not walls (the images of walls included), 0 for walls
-  void pack_wall_factors() {
+  // nf_: 1 for particles that are not walls (the images of walls included), 0 for walls;
+  // ff_: 1 for the (real) fluid particles, the only ones that receive pair terms
+  void pack_kind_factors() {
     const index_t n = static_cast<index_t>(P_.size());
     const auto kd = P_.template span<field::kind>();
     nf_.resize(static_cast<std::size_t>(n));
+    ff_.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (index_t i = 0; i < n; ++i) nf_[static_cast<std::size_t>(i)] = source_kind(kd, i) == static_cast<std::uint8_t>(kind::wall) ? 0.0 : 1.0;
+    for (index_t i = 0; i < n; ++i) {
+      nf_[static_cast<std::size_t>(i)] = source_kind(kd, i) == static_cast<std::uint8_t>(kind::wall) ? 0.0 : 1.0;
+      ff_[static_cast<std::size_t>(i)] = kd[i] == static_cast<std::uint8_t>(kind::fluid) ? 1.0 : 0.0;
+    }
+  }
+
+  // slabs across the longest axis of the bounding box, the particles grouped by slab (increasing
+  // index within one), and the owned half lists derived from the full lists csr_ (list order
+  // kept); pairs with no fluid particle are dropped (they have no term in the pair loops)
+  void build_half_lists(real radius) {
+    const index_t n = static_cast<index_t>(P_.size());
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    std::array<real, Dim> lo, hi;
+    lo.fill(std::numeric_limits<real>::infinity());
+    hi.fill(-std::numeric_limits<real>::infinity());
+    {
+      real* lop = lo.data();
+      real* hip = hi.data();
+#pragma omp parallel for reduction(min : lop[:Dim]) reduction(max : hip[:Dim]) schedule(static) if (n > parallel_threshold)
+      for (index_t i = 0; i < n; ++i)
+        for (int a = 0; a < Dim; ++a) {
+          lop[a] = std::min(lop[a], x[i][a]);
+          hip[a] = std::max(hip[a], x[i][a]);
+        }
+    }
+    int ax = 0;
+    for (int a = 1; a < Dim; ++a)
+      if (hi[a] - lo[a] > hi[ax] - lo[ax]) ax = a;
+    // width slightly above the radius: a listed pair (|dx| < radius) then spans at most two
+    // neighbouring slabs also after the rounding of the division
+    // (and at least extent / n, so that a stray particle far away cannot make more slabs than
+    // particles: wider slabs are as correct)
+    const real inv_w = 1 / (std::max(radius, (hi[ax] - lo[ax]) / static_cast<real>(std::max<index_t>(n, 1))) * (1 + 1e-9));
+    const index_t ns = n > 0 ? static_cast<index_t>((hi[ax] - lo[ax]) * inv_w) + 1 : 0;
+    slab_.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i)
+      slab_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::min<index_t>(ns - 1, static_cast<index_t>((x[i][ax] - lo[ax]) * inv_w)));
+    slab_start_.assign(static_cast<std::size_t>(ns) + 1, 0);
+    for (index_t i = 0; i < n; ++i) ++slab_start_[static_cast<std::size_t>(slab_[static_cast<std::size_t>(i)]) + 1];
+    for (index_t t = 0; t < ns; ++t) slab_start_[static_cast<std::size_t>(t) + 1] += slab_start_[static_cast<std::size_t>(t)];
+    slab_fill_.assign(slab_start_.begin(), slab_start_.end() - (ns > 0 ? 1 : 0));
+    slab_order_.resize(static_cast<std::size_t>(n));
+    for (index_t i = 0; i < n; ++i) slab_order_[static_cast<std::size_t>(slab_fill_[static_cast<std::size_t>(slab_[static_cast<std::size_t>(i)])]++)] = i;
+    // owned half lists: counts, prefix sum, fill
+    const auto* off = csr_.offsets.data();
+    const auto* nb = csr_.indices.data();
+    const std::int32_t* sl = slab_.data();
+    const real* ff = ff_.data();
+    half_.offsets.resize(static_cast<std::size_t>(n) + 1);
+    index_t* hoff = half_.offsets.data();
+    hoff[0] = 0;
+    auto owned = [&](index_t i, index_t j) noexcept {
+      return (sl[i] < sl[j] || (sl[i] == sl[j] && i < j)) && ff[i] + ff[j] > 0;
+    };
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      index_t c = 0;
+      for (index_t k = off[i]; k < off[i + 1]; ++k) c += owned(i, nb[k]);
+      hoff[i + 1] = c;
+    }
+    for (index_t i = 0; i < n; ++i) hoff[i + 1] += hoff[i];
+    half_.indices.resize(static_cast<std::size_t>(hoff[n]));
+    std::int32_t* hidx = half_.indices.data();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      index_t c = hoff[i];
+      for (index_t k = off[i]; k < off[i + 1]; ++k)
+        if (owned(i, nb[k])) hidx[c++] = nb[k];
+    }
+  }
+
+  // zero the accumulators of a half-list pass (density rate; acceleration and XSPH velocity)
+  template <bool Rate, bool Forces>
+  void zero_rates() {
+    const index_t n = static_cast<index_t>(P_.size());
+    auto dr = P_.template span<field::density_rate>();
+    auto acc = P_.template span<field::acceleration<Dim>>();
+    auto xs = P_.template span<field::xsph<Dim>>();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      if constexpr (Rate) dr[i] = 0;
+      if constexpr (Forces) { acc[i] = point::Zero(); xs[i] = point::Zero(); }
+    }
+  }
+  // fn(qb, qe) over ranges of slab_order_: one slab per task, even slabs then odd ones
+  template <class Fn>
+  void run_slabs(Fn&& fn) {
+    const index_t n = static_cast<index_t>(P_.size());
+    const index_t ns = static_cast<index_t>(slab_start_.size()) - 1;
+    for (index_t colour = 0; colour < 2; ++colour) {
+      const index_t nc = (ns + 1 - colour) / 2;
+#pragma omp parallel for schedule(dynamic, 1) if (n > parallel_threshold)
+      for (index_t t = 0; t < nc; ++t) {
+        const std::size_t sl = static_cast<std::size_t>(2 * t + colour);
+        fn(slab_start_[sl], slab_start_[sl + 1]);
+      }
+    }
   }
   void pack_volumes() {
     const index_t n = static_cast<index_t>(P_.size());
@@ -716,16 +869,13 @@ class Solver {
       pr2_[static_cast<std::size_t>(i)] = p[i] * ir * ir;
     }
   }
-  // blocks of 256 particles, dynamically scheduled (lists differ in length near free surfaces)
-  template <class Fn>
-  void run_blocks(index_t n, Fn&& fn) {
-    const index_t nb = (n + 255) / 256;
-#pragma omp parallel for schedule(dynamic, 1) if (n > parallel_threshold)
-    for (index_t b = 0; b < nb; ++b) fn(256 * b, std::min(n, 256 * (b + 1)));
-  }
   AWJ_SPH_INLINE static point minus_vec(real d0, real d1, real d2) noexcept {
     if constexpr (Dim == 3) return point(-d0, -d1, -d2);
     else { (void)d2; return point(-d0, -d1); }
+  }
+  AWJ_SPH_INLINE static point plus_vec(real d0, real d1, real d2) noexcept {
+    if constexpr (Dim == 3) return point(d0, d1, d2);
+    else { (void)d2; return point(d0, d1); }
   }
   static bool use_avx512() noexcept {
 #if AWJ_SPH_AVX512
@@ -746,43 +896,56 @@ class Solver {
 #if AWJ_SPH_AVX512
   AWJ_SPH_AVX512_TARGET void continuity_block_avx512(index_t b, index_t e) { continuity_body(b, e); }
 #endif
-  // drho_i/dt = sum_j m_j v_ij . grad W_ij (walls seen at rest) + delta-SPH (fluid neighbours)
-  AWJ_SPH_INLINE void continuity_body(index_t b, index_t e) {
+  // drho_i/dt = sum_j m_j v_ij . grad W_ij (walls seen at rest) + delta-SPH (fluid neighbours),
+  // for both particles of each owned pair of the particles slab_order_[qb, qe)
+  AWJ_SPH_INLINE void continuity_body(index_t qb, index_t qe) {
     const point* x = P_.template span<awj::field::position<Dim>>().data();
     const point* v = P_.template span<awj::field::velocity<Dim>>().data();
     const real* m = P_.template span<awj::field::mass>().data();
     const real* rho = P_.template span<awj::field::density>().data();
-    const std::uint8_t* kd = P_.template span<field::kind>().data();
     real* drho = P_.template span<field::density_rate>().data();
     const real* nf = nf_.data();
+    const real* ff = ff_.data();
     const real* irho = irho_.data();
-    const index_t* off = csr_.offsets.data();
-    const index_t* nb = csr_.indices.data();
+    const index_t* off = half_.offsets.data();
+    const std::int32_t* nb = half_.indices.data();
+    const index_t* order = slab_order_.data();
     const real h = s_.h_m, eta2 = 0.01 * h * h;
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
-    for (index_t i = b; i < e; ++i) {
-      if (kd[i] != static_cast<std::uint8_t>(kind::fluid)) { drho[i] = 0; continue; }
+    for (index_t q = qb; q < qe; ++q) {
+      const index_t i = order[q];
       const point xi = x[i], vi = v[i];
-      const real rhoi = rho[i];
+      const real rhoi = rho[i], mi = m[i], wi = nf[i], iri = irho[i];
       real dri = 0;
       const index_t k0 = off[i], k1 = off[i + 1];
 #pragma omp simd reduction(+ : dri)
       for (index_t k = k0; k < k1; ++k) {
         const index_t j = nb[k];
-        const real w = nf[j];
+        const real wj = nf[j];
         const real d0 = xi[0] - x[j][0], d1 = xi[1] - x[j][1], d2 = Dim == 3 ? xi[Dim - 1] - x[j][Dim - 1] : real(0);
         const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        real vt = (vi[0] - w * v[j][0]) * d0 + (vi[1] - w * v[j][1]) * d1;
-        if constexpr (Dim == 3) vt += (vi[Dim - 1] - w * v[j][Dim - 1]) * d2;
+        // v_ij . x_ij seen from i (wall j at rest) and v_ji . x_ji seen from j (wall i at rest)
+        real vti = (vi[0] - wj * v[j][0]) * d0 + (vi[1] - wj * v[j][1]) * d1;
+        real vtj = (wi * vi[0] - v[j][0]) * d0 + (wi * vi[1] - v[j][1]) * d1;
+        if constexpr (Dim == 3) {
+          vti += (vi[Dim - 1] - wj * v[j][Dim - 1]) * d2;
+          vtj += (wi * vi[Dim - 1] - v[j][Dim - 1]) * d2;
+        }
         const real r = std::sqrt(r2);
         const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
-        real t = m[j] * F * vt;
-        if constexpr (D::enabled) t += dcoef * w * dif.psi(rhoi, rho[j], minus_vec(d0, d1, d2)) * (-F * r2) / (r2 + eta2) * m[j] * irho[j];
-        dri += t;
+        const real rhoj = rho[j];
+        real ti = m[j] * F * vti, tj = mi * F * vtj;
+        if constexpr (D::enabled) {
+          const real cd = dcoef * (-F * r2) / (r2 + eta2);
+          ti += cd * wj * dif.psi(rhoi, rhoj, minus_vec(d0, d1, d2)) * m[j] * irho[j];
+          tj += cd * wi * dif.psi(rhoj, rhoi, plus_vec(d0, d1, d2)) * mi * iri;
+        }
+        dri += ti;
+        drho[j] += ff[j] * tj;
       }
-      drho[i] = dri;
+      drho[i] += ff[i] * dri;
     }
   }
 
@@ -799,43 +962,41 @@ class Solver {
   template <bool Continuity, bool Extras>
   AWJ_SPH_AVX512_TARGET void force_block_avx512(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
 #endif
-  // dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W_ij + g (+ laminar viscosity,
-  // XSPH when Extras; + the continuity rate when Continuity)
+  // dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W_ij (+ laminar viscosity,
+  // XSPH sums when Extras; + the continuity rate when Continuity), for both particles of each
+  // owned pair of the particles slab_order_[qb, qe) (gravity and eps are applied by force_pass)
   template <bool Continuity, bool Extras>
-  AWJ_SPH_INLINE void force_body(index_t b, index_t e) {
+  AWJ_SPH_INLINE void force_body(index_t qb, index_t qe) {
     const point* x = P_.template span<awj::field::position<Dim>>().data();
     const point* v = P_.template span<awj::field::velocity<Dim>>().data();
     const real* m = P_.template span<awj::field::mass>().data();
     const real* rho = P_.template span<awj::field::density>().data();
     const real* c = P_.template span<field::sound_speed>().data();
-    const std::uint8_t* kd = P_.template span<field::kind>().data();
     point* acc = P_.template span<field::acceleration<Dim>>().data();
     real* drho = P_.template span<field::density_rate>().data();
     point* xs = P_.template span<field::xsph<Dim>>().data();
     const real* nf = nf_.data();
+    const real* ff = ff_.data();
     const real* irho = irho_.data();
     const real* pr2 = pr2_.data();
-    const index_t* off = csr_.offsets.data();
-    const index_t* nb = csr_.indices.data();
+    const index_t* off = half_.offsets.data();
+    const std::int32_t* nb = half_.indices.data();
+    const index_t* order = slab_order_.data();
     const real h = s_.h_m, eta2 = 0.01 * h * h, eta2_visc = s_.viscous_eta2_factor * h * h;
-    const point g = s_.gravity_m_s2;
-    const real alpha_h = s_.alpha * h, nu = s_.kinematic_viscosity_m2_s, eps = s_.xsph_epsilon;
+    const real alpha_h = s_.alpha * h, nu = s_.kinematic_viscosity_m2_s;
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
-    constexpr std::uint8_t FL = static_cast<std::uint8_t>(kind::fluid), WL = static_cast<std::uint8_t>(kind::wall);
-    for (index_t i = b; i < e; ++i) {
-      if (kd[i] != FL) {
-        if (kd[i] != WL) { acc[i] = point::Zero(); if constexpr (Continuity) drho[i] = 0; }
-        continue;
-      }
+    for (index_t q = qb; q < qe; ++q) {
+      const index_t i = order[q];
       const point xi = x[i], vi = v[i];
-      const real rhoi = rho[i], pri = pr2[i], ci = c[i], iri = irho[i];
+      const real rhoi = rho[i], pri = pr2[i], ci = c[i], iri = irho[i], mi = m[i], wi = nf[i];
       real a0 = 0, a1 = 0, a2 = 0, s0 = 0, s1 = 0, s2 = 0, dri = 0;
       const index_t k0 = off[i], k1 = off[i + 1];
 #pragma omp simd reduction(+ : a0, a1, a2, s0, s1, s2, dri)
       for (index_t k = k0; k < k1; ++k) {
         const index_t j = nb[k];
+        const real fj = ff[j];
         const real d0 = xi[0] - x[j][0], d1 = xi[1] - x[j][1], d2 = Dim == 3 ? xi[Dim - 1] - x[j][Dim - 1] : real(0);
         const real u0 = vi[0] - v[j][0], u1 = vi[1] - v[j][1], u2 = Dim == 3 ? vi[Dim - 1] - v[j][Dim - 1] : real(0);
         const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
@@ -843,37 +1004,61 @@ class Solver {
         const real r = std::sqrt(r2);
         const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
         const real rhoj = rho[j];
-        // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division
+        // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division;
+        // symmetric in (i, j), and so is the pressure term: a_j gets +m_i P F x_ij
         const real av = vx < 0 ? -alpha_h * (ci + c[j]) * vx / ((r2 + eta2) * (rhoi + rhoj)) : real(0);
-        const real sp = -m[j] * (pri + pr2[j] + av) * F;
-        a0 += sp * d0;
-        a1 += sp * d1;
-        a2 += sp * d2;
+        const real P = (pri + pr2[j] + av) * F;
+        const real spi = -m[j] * P, spj = fj * mi * P;
+        a0 += spi * d0;
+        a1 += spi * d1;
+        a2 += spi * d2;
+        acc[j][0] += spj * d0;
+        acc[j][1] += spj * d1;
+        if constexpr (Dim == 3) acc[j][Dim - 1] += spj * d2;
         if constexpr (Extras) {
-          const real sv = m[j] * nu * (iri + irho[j]) * F * r2 / (r2 + eta2_visc);
-          a0 += sv * u0;
-          a1 += sv * u1;
-          a2 += sv * u2;
-          const real sx = r2 > 0 ? -nf[j] * m[j] / (0.5 * (rhoi + rhoj)) * kern.W(r, h) : real(0);
-          s0 += sx * u0;
-          s1 += sx * u1;
-          s2 += sx * u2;
+          // laminar viscosity (symmetric factor, v_ji = -v_ij) and XSPH (walls not averaged)
+          const real vf = nu * (iri + irho[j]) * F * r2 / (r2 + eta2_visc);
+          const real svi = m[j] * vf, svj = -fj * mi * vf;
+          a0 += svi * u0;
+          a1 += svi * u1;
+          a2 += svi * u2;
+          acc[j][0] += svj * u0;
+          acc[j][1] += svj * u1;
+          if constexpr (Dim == 3) acc[j][Dim - 1] += svj * u2;
+          const real wf = r2 > 0 ? kern.W(r, h) / (0.5 * (rhoi + rhoj)) : real(0);
+          const real sxi = -nf[j] * m[j] * wf, sxj = fj * wi * mi * wf;
+          s0 += sxi * u0;
+          s1 += sxi * u1;
+          s2 += sxi * u2;
+          xs[j][0] += sxj * u0;
+          xs[j][1] += sxj * u1;
+          if constexpr (Dim == 3) xs[j][Dim - 1] += sxj * u2;
         }
         if constexpr (Continuity) {
-          const real w = nf[j];
-          real vt = (vi[0] - w * v[j][0]) * d0 + (vi[1] - w * v[j][1]) * d1;
-          if constexpr (Dim == 3) vt += (vi[Dim - 1] - w * v[j][Dim - 1]) * d2;
-          real t = m[j] * F * vt;
-          if constexpr (D::enabled) t += dcoef * w * dif.psi(rhoi, rhoj, minus_vec(d0, d1, d2)) * (-F * r2) / (r2 + eta2) * m[j] * irho[j];
-          dri += t;
+          const real wj = nf[j];
+          real vti = (vi[0] - wj * v[j][0]) * d0 + (vi[1] - wj * v[j][1]) * d1;
+          real vtj = (wi * vi[0] - v[j][0]) * d0 + (wi * vi[1] - v[j][1]) * d1;
+          if constexpr (Dim == 3) {
+            vti += (vi[Dim - 1] - wj * v[j][Dim - 1]) * d2;
+            vtj += (wi * vi[Dim - 1] - v[j][Dim - 1]) * d2;
+          }
+          real ti = m[j] * F * vti, tj = mi * F * vtj;
+          if constexpr (D::enabled) {
+            const real cd = dcoef * (-F * r2) / (r2 + eta2);
+            ti += cd * wj * dif.psi(rhoi, rhoj, minus_vec(d0, d1, d2)) * m[j] * irho[j];
+            tj += cd * wi * dif.psi(rhoj, rhoi, plus_vec(d0, d1, d2)) * mi * iri;
+          }
+          dri += ti;
+          drho[j] += fj * tj;
         }
       }
+      const real fi = ff[i];
       point ai, xsi;
       ai[0] = a0; ai[1] = a1; xsi[0] = s0; xsi[1] = s1;
       if constexpr (Dim == 3) { ai[2] = a2; xsi[2] = s2; }
-      acc[i] = ai + g;
-      if constexpr (Continuity) drho[i] = dri;
-      xs[i] = eps * xsi;
+      acc[i] += fi * ai;
+      xs[i] += fi * xsi;
+      if constexpr (Continuity) drho[i] += fi * dri;
     }
   }
 
@@ -915,7 +1100,36 @@ class Solver {
     }
   }
 
+  // ---- per-phase timers ----
+  static double thread_cpu_s() noexcept {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+#else
+    return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+#endif
+  }
+  static double wall_s() noexcept {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  void tick_start() noexcept {
+    if (!timing_) return;
+    tw_ = wall_s();
+    tc_ = thread_cpu_s();
+  }
+  // charges the time since the last tick to phase p
+  void tick(phase p) noexcept {
+    if (!timing_) return;
+    const double w = wall_s(), c = thread_cpu_s();
+    times_.wall_s[static_cast<std::size_t>(p)] += w - tw_;
+    times_.cpu_s[static_cast<std::size_t>(p)] += c - tc_;
+    tw_ = w;
+    tc_ = c;
+  }
+
   void advance(real dt) {
+    if (timing_) ++times_.steps;
     const bool summation = s_.density == density_mode::summation;
     if (s_.time_integrator == integrator::symplectic) {
       // Verlet for (x, v) with the density advanced between the two kicks from the half-step
@@ -924,21 +1138,30 @@ class Solver {
       // for sound waves, unconditionally unstable without dissipation).
       kick(0.5 * dt, false);
       drift(dt);
+      tick(phase::integrate);
       inflow(dt);
       outflow();
+      tick(phase::boundary);
       prepare();
+      tick(phase::search);
       if (summation) density_pass<false>();
       else {
         density_pass<true>();
         update_density(dt);
       }
+      tick(phase::density);
       pressure_pass();
+      tick(phase::walls);
       force_pass<false>();
+      tick(phase::forces);
       finish_evaluation();
+      tick(phase::search);
       kick(0.5 * dt, false);
+      tick(phase::integrate);
     } else {
       inflow(dt);
       outflow();
+      tick(phase::boundary);
       const index_t n = static_cast<index_t>(P_.size());
       auto x = P_.template span<awj::field::position<Dim>>();
       auto v = P_.template span<awj::field::velocity<Dim>>();
@@ -958,12 +1181,18 @@ class Solver {
           if (kd[i] == static_cast<std::uint8_t>(kind::fluid) || kd[i] == static_cast<std::uint8_t>(kind::inlet))
             x[i] = x0[i] + 0.5 * dt * (v0[i] + (kd[i] == static_cast<std::uint8_t>(kind::fluid) ? xs[i] : point::Zero()));
       }
+      tick(phase::integrate);
       prepare();
+      tick(phase::search);
       if (summation) density_pass<false>();
+      tick(phase::density);
       pressure_pass();
+      tick(phase::walls);
       if (summation) force_pass<false>();
       else force_pass<true>();
+      tick(phase::forces);
       finish_evaluation();
+      tick(phase::search);
       // corrector at the half step, then extrapolate to the full step (spans refreshed: the
       // periodic images resize the store inside evaluate)
       x = P_.template span<awj::field::position<Dim>>();
@@ -997,9 +1226,11 @@ class Solver {
       for (index_t i = 0; i < n; ++i)
         if (kd2[i] == static_cast<std::uint8_t>(kind::fluid)) { p[i] = eos_.pressure(rho[i]); c[i] = eos_.sound_speed(rho[i]); }
     }
+    tick(phase::integrate);
     t_ += dt;
     ++step_;
     detect();
+    tick(phase::detector);
   }
 
   // the instability detector: the first offending particle (lowest index) is reported
@@ -1055,7 +1286,7 @@ class Solver {
   real rho0_ = 0, c0_ = 0, rho_cav_ = 0;
   Store P_;
   Search search_;
-  neighbour::CSR csr_;
+  neighbour::CSR32 csr_;  // full lists (the wall states, summation density; half_ is derived)
   std::vector<ContainerBox<Dim>> boxes_;
   std::vector<MeshWall> meshes_;
   std::vector<Inlet> inlets_;
@@ -1063,13 +1294,19 @@ class Solver {
   bool has_outflow_ = false;
   std::vector<char> remove_;
   std::vector<index_t> ghost_src_;
-  std::vector<real> nf_, irho_, pr2_;  // packed per-particle factors of the pair loops
+  std::vector<real> nf_, ff_, irho_, pr2_;  // packed per-particle factors of the pair loops
+  neighbour::CSR32 half_;                   // owned half lists (build_half_lists)
+  std::vector<std::int32_t> slab_;          // slab of each particle at the last list build
+  std::vector<index_t> slab_start_, slab_fill_, slab_order_;  // particles grouped by slab
   std::size_t n_real_ = 0, n_walls_ = 0;
   real t_ = 0;
   std::int64_t step_ = 0;
   id_t next_id_ = 0;
   real initial_mass_ = 0, injected_mass_ = 0, removed_mass_ = 0;
   std::int64_t injected_count_ = 0, removed_count_ = 0;
+  bool timing_ = false;
+  PhaseTimes times_{};
+  double tw_ = 0, tc_ = 0;  // clocks at the last tick
 
   // ---- checkpoint (issue 11; docs/reliability.md) ------------------------------------------
   // The state: the particle store (every field, including the rates of the last evaluation and
@@ -1136,7 +1373,8 @@ class Solver {
     removed_count_ = nr;
     n_real_ = P_.size();
     ghost_src_.clear();
-    csr_ = neighbour::CSR{};
+    csr_ = neighbour::CSR32{};
+    half_ = neighbour::CSR32{};
     build_search();
   }
 };
