@@ -2,7 +2,8 @@
 // on a 3D block of still water at the real sound speed, Wendland C2, delta-SPH (Molteni-Colagrossi)
 // on, about 50 neighbours (h = 1.15 dx), at 1e5 and 1e6 particles; and at DualSPHysics' neighbour
 // count (h = 1.7 dx, about 170 neighbours: its default h = sqrt(3) dp gives ~166) at 1e5.
-// Arguments: particles, 100 h / dx.
+// Arguments: particles, 100 h / dx, Verlet skin in % of the support (Settings::neighbour_skin; 0:
+// lists rebuilt every step).
 //   build/<dir>/bench/sph_step --benchmark_format=json
 // Counter particle_steps_per_second = particles x steps / wall time; pair_interactions_per_second
 // counts directed neighbour pairs visited by the force pass.
@@ -25,6 +26,7 @@ void BM_sph_step(benchmark::State& state) {
   s.h_m = 0.01 * static_cast<real>(state.range(1)) * s.dx_m;
   s.alpha = 0.02;
   s.time_integrator = I;
+  s.neighbour_skin = 0.01 * static_cast<real>(state.range(2));
   Solver<3, WendlandC2<3>, Tait, MolteniColagrossi2009> sim({}, Tait(1000, 1480), MolteniColagrossi2009(0.1), s);
   const real L = n_side * s.dx_m;
   sim.add_fluid_box(vec3::Zero(), vec3(L, L, L));
@@ -37,6 +39,7 @@ void BM_sph_step(benchmark::State& state) {
   const double n = static_cast<double>(sim.size());
   double pairs = 0;
   sim.enable_phase_timers();
+  const auto builds0 = sim.neighbour_list_builds();
   for (auto _ : state) {
     sim.step();
     pairs += static_cast<double>(sim.neighbour_pairs());
@@ -49,6 +52,7 @@ void BM_sph_step(benchmark::State& state) {
     state.counters["cpu_ms_" + name] = 1e3 * t.cpu_s[static_cast<std::size_t>(p)] / static_cast<double>(t.steps);
     state.counters["wall_ms_" + name] = 1e3 * t.wall_s[static_cast<std::size_t>(p)] / static_cast<double>(t.steps);
   }
+  state.counters["list_builds_per_step"] = static_cast<double>(sim.neighbour_list_builds() - builds0) / static_cast<double>(t.steps);
   state.counters["particles"] = n;
   state.counters["neighbours_per_particle"] = static_cast<double>(sim.neighbour_pairs()) / n;
   state.counters["particle_steps_per_second"] = benchmark::Counter(n * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
@@ -56,7 +60,17 @@ void BM_sph_step(benchmark::State& state) {
 }
 }  // namespace
 
-BENCHMARK(BM_sph_step<integrator::symplectic>)->Args({100000, 115})->Args({1000000, 115})->Args({100000, 170})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_sph_step<integrator::predictor_corrector>)->Args({100000, 115})->Args({1000000, 115})->Args({100000, 170})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_sph_step<integrator::symplectic>)
+    ->Args({100000, 115, 0})
+    ->Args({100000, 115, 5})
+    ->Args({1000000, 115, 0})
+    ->Args({1000000, 115, 5})
+    ->Args({100000, 170, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_sph_step<integrator::predictor_corrector>)
+    ->Args({100000, 115, 0})
+    ->Args({1000000, 115, 0})
+    ->Args({100000, 170, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 BENCHMARK_MAIN();

@@ -137,6 +137,13 @@ struct Settings {
   int wall_layers = 0;                  ///< 0: ceil(support / dx)
   int mesh_check_every = 10;            ///< steps between the (costly) inside-mesh-wall checks
   int reorder_every = 25;               ///< steps between reorderings of the particles in cell order (0: never)
+  /// Verlet skin as a fraction s of the kernel support R (0: off, lists rebuilt every step). The
+  /// lists hold the pairs within (1 + s) R at their build and are reused while no particle has
+  /// moved more than s R / 2 since then (checked every step), and while no particle was added,
+  /// removed or released from an inlet buffer; each step the pair loops read the pairs within R
+  /// filtered from them. Periodic runs rebuild every step. With a skin the reordering in cell
+  /// order happens at the first rebuild at least reorder_every steps after the last one.
+  real neighbour_skin = 0;
   int periodic_axis = -1;               ///< -1: none; else the axis with periodic ends
   real periodic_lo_m = 0, periodic_hi_m = 0;
 };
@@ -176,6 +183,7 @@ class Solver {
     require_in_range("Settings.density_ratio_max", s_.density_ratio_max, 1.0, 100.0);
     if (s_.wall_layers < 0 || s_.wall_layers > 10) throw invalid_argument("Settings.wall_layers", s_.wall_layers, "[0, 10]");
     if (s_.reorder_every < 0) throw invalid_argument("Settings.reorder_every", s_.reorder_every, ">= 0");
+    require_in_range("Settings.neighbour_skin", s_.neighbour_skin, 0.0, 1.0);
     if (s_.mesh_check_every < 1) throw invalid_argument("Settings.mesh_check_every", s_.mesh_check_every, ">= 1");
     if (s_.periodic_axis < -1 || s_.periodic_axis >= Dim) throw invalid_argument("Settings.periodic_axis", s_.periodic_axis, "-1 or [0, Dim)");
     if (s_.periodic_axis >= 0 && !(s_.periodic_hi_m - s_.periodic_lo_m > 2 * K_.support(s_.h_m)))
@@ -435,8 +443,14 @@ class Solver {
   void enable_phase_timers(bool on = true) noexcept { timing_ = on; }
   const PhaseTimes& phase_times() const noexcept { return times_; }
   void reset_phase_times() noexcept { times_ = {}; }
-  /// Neighbour pairs (directed) of the last force evaluation.
-  index_t neighbour_pairs() const noexcept { return csr_.total(); }
+  /// Directed neighbour pairs within the support evaluated by the last pair passes (each pair of
+  /// the half lists counts twice; pairs with no fluid particle are not evaluated).
+  index_t neighbour_pairs() const noexcept { return 2 * half_.total(); }
+  /// The half lists of the last pair passes: every pair closer than the support with at least one
+  /// fluid particle, once (indices into the store, valid until the next step).
+  const neighbour::CSR32& pair_lists() const noexcept { return half_; }
+  /// Number of neighbour-list builds so far (one per step without a skin).
+  std::int64_t neighbour_list_builds() const noexcept { return list_builds_; }
 
  private:
   struct Inlet {
@@ -465,6 +479,7 @@ class Solver {
   }
   std::size_t push(const point& x, const point& v, real m, real rho, kind k) {
     const std::size_t i = P_.push_back();
+    lists_valid_ = false;
     P_.template span<awj::field::position<Dim>>()[i] = x;
     P_.template span<awj::field::velocity<Dim>>()[i] = v;
     P_.template span<awj::field::mass>()[i] = m;
@@ -480,6 +495,7 @@ class Solver {
   }
   void emit(Inlet& I, std::size_t k, real s) {
     push(I.points[k] + s * I.dir, I.speed[k] * I.dir, I.mass, I.rho, kind::inlet);
+    lists_valid_ = false;
     injected_mass_ += I.mass;
     ++injected_count_;
   }
@@ -494,7 +510,10 @@ class Solver {
       const real L = I.layers * s_.dx_m;
       for (std::size_t i = 0; i < P_.size(); ++i) {
         if (kd[i] != static_cast<std::uint8_t>(kind::inlet)) continue;
-        if ((x[i] - I.points[0]).dot(I.dir) >= L - 1e-12 * L) kd[i] = static_cast<std::uint8_t>(kind::fluid);
+        if ((x[i] - I.points[0]).dot(I.dir) >= L - 1e-12 * L) {
+          kd[i] = static_cast<std::uint8_t>(kind::fluid);
+          lists_valid_ = false;
+        }
       }
       (void)v;
       for (std::size_t k = 0; k < I.points.size(); ++k) {
@@ -520,7 +539,10 @@ class Solver {
         ++removed_count_;
         any = true;
       }
-    if (any) P_.compact(std::span<const char>(remove_));
+    if (any) {
+      P_.compact(std::span<const char>(remove_));
+      lists_valid_ = false;
+    }
   }
 
   void wrap_periodic() {
@@ -577,28 +599,100 @@ class Solver {
 
   void build_search() {
     const auto x = P_.template span<awj::field::position<Dim>>();
-    if constexpr (requires(Search& s) { s.build(x, real(1)); }) search_.build(std::span<const point>(x.data(), x.size()), K_.support(s_.h_m));
+    // cells of the list radius (the support, times 1 + skin with a Verlet skin)
+    const real cell = K_.support(s_.h_m) * (s_.periodic_axis < 0 ? 1 + s_.neighbour_skin : 1);
+    if constexpr (requires(Search& s) { s.build(x, real(1)); }) search_.build(std::span<const point>(x.data(), x.size()), cell);
     else search_.build(std::span<const point>(x.data(), x.size()));
   }
 
   // neighbours for the current positions: periodic wrap, cell reordering, periodic images, lists
   void prepare() {
     wrap_periodic();
+    const real R = K_.support(s_.h_m);
+    if (s_.neighbour_skin > 0 && s_.periodic_axis < 0 && lists_valid_ && lists_fresh()) {
+      // the skinned lists still hold every pair within R: index the search on the current
+      // positions (point queries of the couplings), and filter the pairs within R
+      build_search();
+      tick(phase::search);
+      filter_half_lists(R);
+      tick(phase::lists);
+      return;
+    }
     // store the particles in the search's cell order now and then: neighbours then sit close in
     // memory (ids move with them)
     if constexpr (requires(const Search& q) { q.cell_order(); }) {
-      if (s_.reorder_every > 0 && step_ % s_.reorder_every == 0 && P_.size() > 0) {
+      const bool due = s_.neighbour_skin > 0 ? step_ - last_reorder_ >= s_.reorder_every : step_ % s_.reorder_every == 0;
+      if (s_.reorder_every > 0 && due && P_.size() > 0) {
         build_search();
         P_.permute(search_.cell_order());
+        last_reorder_ = step_;
       }
     }
     make_ghosts();
     build_search();
     pack_kind_factors();
     tick(phase::search);
-    search_.neighbour_lists(K_.support(s_.h_m), csr_);
-    build_half_lists(K_.support(s_.h_m));
+    if (s_.neighbour_skin > 0 && s_.periodic_axis < 0) {
+      const real Rs = (1 + s_.neighbour_skin) * R;
+      search_.neighbour_lists(Rs, csr_);
+      build_half_lists(Rs, skin_half_);
+      filter_half_lists(R);
+      const auto x = P_.template span<awj::field::position<Dim>>();
+      x_build_.assign(x.begin(), x.end());
+      lists_valid_ = true;
+    } else {
+      search_.neighbour_lists(R, csr_);
+      build_half_lists(R, half_);
+    }
+    ++list_builds_;
     tick(phase::lists);
+  }
+  // the half-skin criterion (Verlet 1967; Allen & Tildesley, sec. 5.3): no particle has moved
+  // more than s R / 2 since the build, so every pair now within R was within (1 + s) R then
+  // (false also on a non-finite position: the rebuild reports it)
+  bool lists_fresh() const {
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    if (x.size() != x_build_.size()) return false;
+    const index_t n = static_cast<index_t>(x.size());
+    const point* x0 = x_build_.data();
+    real m2 = 0;
+#pragma omp parallel for reduction(max : m2) schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      const real d2 = (x[i] - x0[i]).squaredNorm();
+      m2 = std::max(m2, std::isfinite(d2) ? d2 : std::numeric_limits<real>::infinity());
+    }
+    const real half_skin = 0.5 * s_.neighbour_skin * K_.support(s_.h_m);
+    return m2 < half_skin * half_skin * (1 - 1e-9);
+  }
+  // half_ = the pairs of skin_half_ now closer than R (list order kept)
+  void filter_half_lists(real R) {
+    const index_t n = static_cast<index_t>(P_.size());
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    const index_t* off = skin_half_.offsets.data();
+    const std::int32_t* nb = skin_half_.indices.data();
+    const real R2 = R * R;
+    half_.offsets.resize(static_cast<std::size_t>(n) + 1);
+    filter_tmp_.resize(skin_half_.indices.size());
+    index_t* hoff = half_.offsets.data();
+    std::int32_t* tmp = filter_tmp_.data();
+    // each row compacted into the scratch at its skinned offset, then packed
+    hoff[0] = 0;
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      const point xi = x[i];
+      index_t c = off[i];
+      for (index_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::int32_t j = nb[k];
+        tmp[c] = j;
+        c += (xi - x[j]).squaredNorm() < R2;
+      }
+      hoff[i + 1] = c - off[i];
+    }
+    for (index_t i = 0; i < n; ++i) hoff[i + 1] += hoff[i];
+    half_.indices.resize(static_cast<std::size_t>(hoff[n]));
+    std::int32_t* hidx = half_.indices.data();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) std::copy(tmp + off[i], tmp + off[i] + (hoff[i + 1] - hoff[i]), hidx + hoff[i]);
   }
   void finish_evaluation() {
     // drop the periodic images (and index the real particles again for point queries)
@@ -759,7 +853,7 @@ class Solver {
   // slabs across the longest axis of the bounding box, the particles grouped by slab (increasing
   // index within one), and the owned half lists derived from the full lists csr_ (list order
   // kept); pairs with no fluid particle are dropped (they have no term in the pair loops)
-  void build_half_lists(real radius) {
+  void build_half_lists(real radius, neighbour::CSR32& out) {
     const index_t n = static_cast<index_t>(P_.size());
     const auto x = P_.template span<awj::field::position<Dim>>();
     std::array<real, Dim> lo, hi;
@@ -775,9 +869,12 @@ class Solver {
           hip[a] = std::max(hip[a], x[i][a]);
         }
     }
+    // the last axis when it is at least half the longest: the search's cell order runs along it
+    // slowest, so slabs across it are contiguous in memory once the particles are reordered
     int ax = 0;
     for (int a = 1; a < Dim; ++a)
       if (hi[a] - lo[a] > hi[ax] - lo[ax]) ax = a;
+    if (hi[Dim - 1] - lo[Dim - 1] >= 0.5 * (hi[ax] - lo[ax])) ax = Dim - 1;
     // width slightly above the radius: a listed pair (|dx| < radius) then spans at most two
     // neighbouring slabs also after the rounding of the division
     // (and at least extent / n, so that a stray particle far away cannot make more slabs than
@@ -799,8 +896,8 @@ class Solver {
     const auto* nb = csr_.indices.data();
     const std::int32_t* sl = slab_.data();
     const real* ff = ff_.data();
-    half_.offsets.resize(static_cast<std::size_t>(n) + 1);
-    index_t* hoff = half_.offsets.data();
+    out.offsets.resize(static_cast<std::size_t>(n) + 1);
+    index_t* hoff = out.offsets.data();
     hoff[0] = 0;
     auto owned = [&](index_t i, index_t j) noexcept {
       return (sl[i] < sl[j] || (sl[i] == sl[j] && i < j)) && ff[i] + ff[j] > 0;
@@ -812,8 +909,8 @@ class Solver {
       hoff[i + 1] = c;
     }
     for (index_t i = 0; i < n; ++i) hoff[i + 1] += hoff[i];
-    half_.indices.resize(static_cast<std::size_t>(hoff[n]));
-    std::int32_t* hidx = half_.indices.data();
+    out.indices.resize(static_cast<std::size_t>(hoff[n]));
+    std::int32_t* hidx = out.indices.data();
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) {
       index_t c = hoff[i];
@@ -1295,7 +1392,12 @@ class Solver {
   std::vector<char> remove_;
   std::vector<index_t> ghost_src_;
   std::vector<real> nf_, ff_, irho_, pr2_;  // packed per-particle factors of the pair loops
-  neighbour::CSR32 half_;                   // owned half lists (build_half_lists)
+  neighbour::CSR32 half_;                   // owned half lists within R (build_half_lists)
+  neighbour::CSR32 skin_half_;              // the same within (1 + skin) R (Settings::neighbour_skin)
+  std::vector<point> x_build_;              // positions at the last skinned build
+  bool lists_valid_ = false;                // false after any particle was added, removed or released
+  std::vector<std::int32_t> filter_tmp_;
+  std::int64_t last_reorder_ = std::numeric_limits<std::int32_t>::min(), list_builds_ = 0;
   std::vector<std::int32_t> slab_;          // slab of each particle at the last list build
   std::vector<index_t> slab_start_, slab_fill_, slab_order_;  // particles grouped by slab
   std::size_t n_real_ = 0, n_walls_ = 0;
@@ -1375,6 +1477,7 @@ class Solver {
     ghost_src_.clear();
     csr_ = neighbour::CSR32{};
     half_ = neighbour::CSR32{};
+    lists_valid_ = false;
     build_search();
   }
 };

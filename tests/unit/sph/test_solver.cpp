@@ -2,8 +2,11 @@
 // jet at 600 m/s (mass balance, coherence, speed), and Poiseuille flow.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <awj/sph.hpp>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 using namespace awj;
@@ -348,4 +351,87 @@ TEST_CASE("sph: a 600 m/s jet hitting a plate builds the water-hammer pressure a
   // steps); SPH smears the shock over ~2h, so the captured peak is within 20 % of the 1D value
   CHECK(pmax == doctest::Approx(p_hammer).epsilon(0.2));
   CHECK(sim.injected_count() == static_cast<std::int64_t>(sim.present_count()) + sim.removed_count());
+}
+
+namespace {
+// a 3D block of water (8 mm, 512 particles) in an open box, stirred by a random velocity field (sigma 5 m/s: particles
+// cross the skin within a few steps), Wendland C2, delta-SPH, gravity
+using Block = Solver<3, WendlandC2<3>, Tait, MolteniColagrossi2009>;
+Block stirred_block(real skin) {
+  Settings<3> s;
+  s.dx_m = 1e-3;
+  s.h_m = 1.3 * s.dx_m;
+  s.gravity_m_s2 = vec3(0, 0, -g);
+  s.alpha = 0.02;
+  s.neighbour_skin = skin;
+  s.reorder_every = 10;
+  Block b({}, Tait(1000, 1480), MolteniColagrossi2009(0.1), s);
+  b.add_fluid_box(vec3::Zero(), vec3(0.008, 0.008, 0.008), true);
+  b.add_container(ContainerBox<3>{vec3::Zero(), vec3(0.008, 0.008, 0.009), {false, false, false, false, false, true}});
+  std::uint64_t r = 12345;  // fixed LCG: the same field for both runs
+  auto u = [&r] { r = r * 6364136223846793005ULL + 1442695040888963407ULL; return static_cast<real>(r >> 11) * 0x1p-53 - 0.5; };
+  auto v = b.particles().span<awj::field::velocity<3>>();
+  const auto kd = b.kinds();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (kd[i] == static_cast<std::uint8_t>(kind::fluid)) v[i] = 5 * std::sqrt(12.0) * vec3(u(), u(), u());
+  return b;
+}
+}  // namespace
+
+TEST_CASE("sph: with a Verlet skin the pair lists hold exactly the pairs within the support at every step") {
+  Block sim = stirred_block(0.02);
+  const real R = sim.support_radius_m();
+  std::int64_t max_gap = 0, last = 0;
+  for (int st = 0; st < 40; ++st) {
+    const std::int64_t before = sim.neighbour_list_builds();
+    sim.step();
+    if (sim.neighbour_list_builds() > before) { max_gap = std::max(max_gap, sim.steps() - last); last = sim.steps(); }
+    // brute force: unordered pairs closer than R with at least one fluid particle
+    const auto x = sim.positions();
+    const auto kd = sim.kinds();
+    const auto fl = [&](std::size_t i) { return kd[i] == static_cast<std::uint8_t>(kind::fluid); };
+    std::vector<std::pair<std::int32_t, std::int32_t>> want, got;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!fl(i)) continue;
+      for (std::size_t j = 0; j < x.size(); ++j)
+        if (j != i && !(fl(j) && j < i) && (x[i] - x[j]).squaredNorm() < R * R)
+          want.emplace_back(static_cast<std::int32_t>(std::min(i, j)), static_cast<std::int32_t>(std::max(i, j)));
+    }
+    const auto& L = sim.pair_lists();
+    for (index_t i = 0; i < L.size(); ++i)
+      for (const std::int32_t j : L.of(i)) got.emplace_back(std::min<std::int32_t>(static_cast<std::int32_t>(i), j), std::max<std::int32_t>(static_cast<std::int32_t>(i), j));
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    REQUIRE(got == want);  // no pair missing, none twice, none beyond the support
+  }
+  // the lists were reused (fewer builds than steps) and rebuilt when the skin was used up
+  CHECK(sim.neighbour_list_builds() < 25);
+  CHECK(sim.neighbour_list_builds() > 2);
+  MESSAGE("builds: " << sim.neighbour_list_builds() << " in 41 steps, longest reuse " << max_gap << " steps");
+}
+
+TEST_CASE("sph: a Verlet skin changes the flow by round-off only") {
+  Block a = stirred_block(0), b = stirred_block(0.02);
+  for (int st = 0; st < 40; ++st) {
+    a.step();
+    b.step();
+  }
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.time_s() == b.time_s());  // same steps (the CFL limit sees the same state)
+  // same particles, possibly stored in another order (reordered at other steps): match by id
+  const auto n = a.size();
+  std::vector<std::size_t> ia(n), ib(n);
+  for (std::size_t i = 0; i < n; ++i) { ia[a.ids()[i]] = i; ib[b.ids()[i]] = i; }
+  real dx = 0, drho = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    dx = std::max(dx, (a.positions()[ia[k]] - b.positions()[ib[k]]).norm());
+    drho = std::max(drho, std::abs(a.densities()[ia[k]] - b.densities()[ib[k]]) / 1000);
+  }
+  MESSAGE("max position difference " << dx << " m, max density difference / rho0 " << drho);
+  // the two runs sum the same pair terms in another order (the lists come from other builds):
+  // each sum then differs by a few ulps (1e-16 relative), 40 steps of linear acoustics amplify
+  // that by less than 1e3; a missed or extra pair would change rho by its term, about
+  // dt m F v.x ~ 1e-6 rho0 per step here (measured differences: see the message)
+  CHECK(drho < 1e-11);
+  CHECK(dx < 1e-12 * 0.01);
 }
