@@ -14,7 +14,11 @@
 //       q[12] hourglass velocities (4 modes x 3), Q[12] out, hist[history_size] in/out,
 //       rho density, c sound speed, V volume, k = (lambda + 2 G) V (b_iI b_iI) the element's
 //       hourglass stiffness scale (N/m), dt the step.
+// Optional, read by the solver's step bound (solver.hpp) when present:
+//   h.stiffness_N_m(k)              the generalized stiffness dQ_a/d(int q_a) (stiffness forms)
+//   h.damping_N_s_m(rho, c, V)      the generalized damping dQ_a/dq_a (viscous forms)
 #pragma once
+#include <cmath>
 #include <concepts>
 
 #include "../core/errors.hpp"
@@ -38,6 +42,8 @@ class FlanaganBelytschkoViscous {
     const real a = 0.25 * k_ * rho * c * std::cbrt(V * V);
     for (int i = 0; i < 12; ++i) Q[i] = a * q[i];
   }
+  real damping_N_s_m(real rho, real c, real V) const { return 0.25 * k_ * rho * c * std::cbrt(V * V); }
+  real kappa() const { return k_; }
 
  private:
   real k_;
@@ -58,6 +64,8 @@ class FlanaganBelytschkoStiffness {
       Q[i] = hist[i];
     }
   }
+  real stiffness_N_m(real k) const { return k_ * k; }
+  real kappa() const { return k_; }
 
  private:
   real k_;

@@ -12,8 +12,25 @@
 //   corrector pass), bulk viscosity q = rho l (C0 l tr(D)^2 + C1 c |tr(D)|) in compression
 //   (von Neumann & Richtmyer 1950, with the linear term of Landshoff 1955; C0 = 1.5, C1 = 0.06 as
 //   in DYNA3D), hourglass forces from the HourglassControl policy.
-// Step: dt = safety * min_e l_e / (Q + sqrt(Q^2 + c^2)), l_e = V / (largest face area),
-//   Q = C1 c + C0 l |tr D| in compression (Hallquist, LS-DYNA theory manual, sec. 22).
+// Step (default, step_bound::element_eigenvalue): dt = safety * min_e 2 / (w_e (xi_e + sqrt(1 + xi_e^2))),
+//   the central-difference limit of a damped mode (Belytschko, Liu & Moran 2000, sec. 6.3) with
+//   an upper bound w_e of the element's highest frequency under lumped mass rho V / 8 per node:
+//     w_e^2 <= (8 / rho) (lambda+ tr G + 2 G_s lmax(G)) + 8 k_hg lmax(Gamma) / (rho V),
+//   G = sum_I b_I b_I^T (b_I = dV/dx_I / V), from eps:C:eps = lambda tr(eps)^2 + 2 G_s |eps|^2 with
+//   tr(eps)^2 <= |v|^2 tr G and |eps|^2 <= |v|^2 lmax(G) (Cauchy-Schwarz); lmax(G) <= tr G / 3 +
+//   sqrt(2/3) |dev G| (exact when the two smaller eigenvalues are equal, e.g. any box); k_hg the
+//   stiffness-form hourglass stiffness, Gamma the 4 x 4 Gram matrix of the hourglass vectors
+//   (Gershgorin). Damping ratio xi_e = (8 / rho) (eta_q tr G + c_hg lmax(Gamma) / V) / (2 w_e),
+//   eta_q = rho l (C0 l |tr D| + C1 c) the bulk viscosity's coefficient in compression, c_hg the
+//   viscous-form hourglass damping. Bound for the mesh: the highest frequency of an assembly is at
+//   most the largest element one (Irons & Treharne 1971), so the step is stable for any valid mesh.
+//   It is exact for a free cube (uniform dilatation: w^2 = 4 (3 lambda + 2 G_s) / (rho h^2)), which
+//   is (1 - nu) / (1 + nu) of (2 c_p / h)^2 (0.733 in dt at nu = 0.3), and conservative in the
+//   interior of a regular mesh (where 2 c_p / h is the highest frequency).
+//   step_bound::face_length (LS-DYNA's default for solids; Hallquist, LS-DYNA theory manual,
+//   sec. 22): l_e = V / (largest face area), dt = l_e / (Q + sqrt(Q^2 + c_p^2)), Q = C1 c + C0 l
+//   |tr D| in compression. It is about 1 / 0.733 longer, but a mesh one element thick with free
+//   faces (and a single free element) is unstable above 0.733 of it (docs/stability.md).
 // Failure: damage from the DamageModel; an element at D >= 1 (or above the optional erosion
 //   plastic strain) is deleted; its volume, mass, kinetic and internal energy are booked in
 //   eroded(). Nodes keep their lumped mass (total mass and momentum stay exact); a node left with
@@ -74,8 +91,15 @@ struct erosion_totals {
   real volume_m3 = 0, mass_kg = 0, kinetic_energy_J = 0, internal_energy_J = 0;
 };
 
+/// How the element stability limit of the step is estimated (solver.hpp header comment).
+enum class step_bound {
+  element_eigenvalue,  ///< bound of the element's highest frequency: stable for any valid mesh (default)
+  face_length          ///< LS-DYNA's V / largest face area: up to 1/0.733 longer, unstable on one-element-thick free sections
+};
+
 struct solver_options {
-  real safety = 0.9;                   ///< fraction of the element transit time used as the step
+  real safety = 0.9;                   ///< fraction of the element stability limit used as the step
+  step_bound bound = step_bound::element_eigenvalue;
   real q_quadratic = 1.5;              ///< bulk viscosity C0
   real q_linear = 0.06;                ///< bulk viscosity C1
   real hourglass_energy_limit = 0.1;   ///< hourglass / peak internal energy above which the run stops
@@ -134,6 +158,7 @@ class Solver {
     q_.assign(E, 0.0);
     dmg_v_.assign(E, 0.0);
     hge_.assign(E, 0.0);
+    dte_.assign(E, std::numeric_limits<real>::infinity());
     alive_.assign(E, 1);
     failed_.assign(E, 0);
     st_.assign(E, model_.initial_state());
@@ -261,9 +286,18 @@ class Solver {
   real step(real dt_s) {
     ensure_initialised();
     require_positive("dt_s", dt_s);
-    if (dt_s > dt_limit_)
-      throw instability_error(steps_, t_, "element " + std::to_string(dt_element_), "time step", dt_s,
-                              "the element transit limit " + awj::detail::to_text(dt_limit_) + " s");
+    if (dt_s > dt_limit_) {
+      // the element whose limit binds (the sphere contact may bind instead: then the message says so)
+      real lim_e = std::numeric_limits<real>::infinity();
+      for (index_t e = 0; e < ne_; ++e)
+        if (alive_[e] && dte_[e] < lim_e) {
+          lim_e = dte_[e];
+          dt_element_ = e;
+        }
+      const bool contact = dt_limit_ < lim_e;
+      throw instability_error(steps_, t_, contact ? std::string("sphere contact penalty") : "element " + std::to_string(dt_element_), "time step", dt_s,
+                              "the element stability limit " + awj::detail::to_text(dt_limit_) + " s");
+    }
     return advance(dt_s);
   }
   /// Steps until time t_end_s (the last step shortened to land on it).
@@ -541,7 +575,8 @@ class Solver {
       real Qold[12] = {};
       if constexpr (HS == 12)
         for (int k = 0; k < 12; ++k) Qold[k] = hist[k];
-      hg_.force(qh, Qh, hist, rho, c, V, rho * c2 * V * bb, dt);
+      const real khg = rho * c2 * V * bb;
+      hg_.force(qh, Qh, hist, rho, c, V, khg, dt);
       real P = 0;
       for (int a = 0; a < 4; ++a) {
         const vec3 Qa(Qh[3 * a], Qh[3 * a + 1], Qh[3 * a + 2]);
@@ -554,9 +589,41 @@ class Solver {
       hge_[e] += P * dt;
       hg += hge_[e];
       ie += Eint;
-      // transit time with the bulk-viscosity correction
-      const real Qb = trD < 0 ? C1 * c + C0 * l * (-trD) : 0.0;
-      const real dte = l / (Qb + std::sqrt(Qb * Qb + c2));
+      real dte;
+      if (opt_.bound == step_bound::element_eigenvalue) {
+        // highest-frequency bound of the element (header comment): G = sum b b^T, b = dV / V
+        mat3 Gm = mat3::Zero();
+        for (int I = 0; I < 8; ++I) Gm.noalias() += dV[I] * dV[I].transpose();
+        Gm *= iV * iV;
+        const real trG = Gm.trace();  // = bb
+        const mat3 devG = Gm - (trG / 3.0) * mat3::Identity();
+        const real lmaxG = trG / 3.0 + std::sqrt(2.0 / 3.0 * devG.squaredNorm());
+        const real lam = std::max<real>(0.0, ce * ce * rho - 2.0 / 3.0 * G_);
+        real w2 = 8.0 / rho * (lam * trG + 2.0 * G_ * lmaxG);
+        real damp = trD < 0 ? 8.0 / rho * (rho * l * (C0 * l * (-trD) + C1 * c)) * trG : 0.0;  // 2 xi w
+        if constexpr (requires(const Hourglass& h) { h.stiffness_N_m(real(1)); } || requires(const Hourglass& h) { h.damping_N_s_m(real(1), real(1), real(1)); }) {
+          real lmaxH = 0;  // Gershgorin bound of the Gram matrix of the hourglass vectors
+          for (int a = 0; a < 4; ++a) {
+            real row = 0;
+            for (int b2 = 0; b2 < 4; ++b2) {
+              real g = 0;
+              for (int I = 0; I < 8; ++I) g += gam[a][I] * gam[b2][I];
+              row += std::abs(g);
+            }
+            lmaxH = std::max(lmaxH, row);
+          }
+          if constexpr (requires(const Hourglass& h) { h.stiffness_N_m(real(1)); }) w2 += 8.0 * hg_.stiffness_N_m(khg) * lmaxH / (rho * V);
+          if constexpr (requires(const Hourglass& h) { h.damping_N_s_m(real(1), real(1), real(1)); })
+            damp += 8.0 * hg_.damping_N_s_m(rho, c, V) * lmaxH / (rho * V);
+        }
+        const real w = std::sqrt(w2), xi = 0.5 * damp / w;
+        dte = 2.0 / (w * (xi + std::sqrt(1.0 + xi * xi)));
+      } else {
+        // LS-DYNA: transit time over V / largest face area with the bulk-viscosity correction
+        const real Qb = trD < 0 ? C1 * c + C0 * l * (-trD) : 0.0;
+        dte = l / (Qb + std::sqrt(Qb * Qb + c2));
+      }
+      dte_[e] = dte;
       dt_min = std::min(dt_min, dte);
     }
     if (bad < ne_) {
@@ -748,7 +815,7 @@ class Solver {
   std::vector<real> mass_;
   std::vector<unsigned char> mask_, pmask_;
   std::vector<int> live_count_;
-  std::vector<real> V0_, V_, me_, rho_, e_, Eint_, p_, q_, dmg_v_, hge_;
+  std::vector<real> V0_, V_, me_, rho_, e_, Eint_, p_, q_, dmg_v_, hge_, dte_;
   std::vector<mat3> s_;
   std::vector<unsigned char> alive_, failed_;
   std::vector<state_type> st_;

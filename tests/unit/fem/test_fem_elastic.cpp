@@ -166,10 +166,25 @@ TEST_CASE("fem: instability detection names the element and the limit") {
   SUBCASE("a step above the transit limit") {
     auto s = make_bar(10e-3, 10, 1e-3, 1);
     const real lim = s.transit_limit_s();
-    // transit of a 1 mm cube at the dilatational 6001 m/s: 1.67e-7 s
-    CHECK(lim == doctest::Approx(1e-3 / 6001.0).epsilon(0.02));
-    CHECK_THROWS_AS(s.step(1.01 * lim), instability_error);
+    // the default bound is exact for a free 1 mm cube: its highest mode, the uniform dilatation,
+    // has w^2 = 4 (3 lambda + 2 G) / (rho h^2), so dt = 2 / w = sqrt((1 - nu) / (1 + nu)) h / c_p,
+    // 0.734 of the transit time h / c_p at the dilatational 6001 m/s; the viscous hourglass
+    // control (kappa 0.1) shortens it by its damping ratio, 0.5 % here: 1 % bound
+    CHECK(lim == doctest::Approx(std::sqrt((1 - nu) / (1 + nu)) * 1e-3 / 6001.0).epsilon(0.01));
+    CHECK(lim < std::sqrt((1 - nu) / (1 + nu)) * 1e-3 / 6001.0);
+    try {
+      s.step(1.01 * lim);
+      FAIL("no instability_error");
+    } catch (const instability_error& e) {
+      CHECK(e.quantity() == "time step");
+      CHECK(std::string(e.what()).find("element ") != std::string::npos);
+    }
     CHECK_NOTHROW(s.step(0.99 * lim));
+    // LS-DYNA's face-length estimate: the transit time over V / largest face area = h
+    solver_options o;
+    o.bound = step_bound::face_length;
+    auto f = make_bar(10e-3, 10, 1e-3, 1, o);
+    CHECK(f.transit_limit_s() == doctest::Approx(1e-3 / 6001.0).epsilon(0.002));
   }
   SUBCASE("a negative Jacobian") {
     // one 1 mm element: face x = 0 fixed, face x = 1 mm driven at 1e4 m/s toward it, so that
