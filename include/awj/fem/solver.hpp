@@ -43,7 +43,14 @@
 //   reaction acts on the sphere; each impact is recorded (impact_record).
 // Instability detection: non-positive Jacobian, non-finite acceleration, hourglass energy above
 //   hourglass_energy_limit of the internal energy, a user step above the transit limit: each an
-//   awj::instability_error naming the element (or node) and the limit.
+//   awj::instability_error naming the element (or node) and the limit. Energy balance: every step
+//   B = KE + IE + HG + (IE + HG of eroded elements) + (boundary dashpots, rigid walls) - W, W the
+//   work of the external forces, sphere contact and prescribed velocities (trapezoidal in the
+//   forces, so a free mass under a constant force balances exactly); energy created, B - B(0),
+//   above energy_balance_limit x the largest energy put in or held so far (max of B(0) + W and of
+//   the held energies plus the spheres' kinetic energy), stops the run
+//   (quantity "energy balance"). A blow-up creates energy exponentially; a stable explicit run
+//   only drifts (docs/stability.md).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -104,6 +111,9 @@ struct solver_options {
   real q_linear = 0.06;                ///< bulk viscosity C1
   real hourglass_energy_limit = 0.1;   ///< hourglass / peak internal energy above which the run stops
   real hourglass_check_floor = 0.01;   ///< the check starts once internal energy > floor * peak total energy
+  /// energy created (balance above its initial value) / largest energy put in, above which the run
+  /// stops; 0.05: stable runs drift by at most 3 % (docs/stability.md), a blow-up grows exponentially
+  real energy_balance_limit = 0.05;
   real erosion_plastic_strain = std::numeric_limits<real>::infinity();
   real penalty_scale = 1.0;            ///< sphere contact stiffness factor
   vec3 surface_normal = vec3::UnitZ(); ///< outward normal used for crater depths of impacts
@@ -131,6 +141,7 @@ class Solver {
     require_non_negative("q_quadratic", opt.q_quadratic);
     require_non_negative("q_linear", opt.q_linear);
     require_positive("hourglass_energy_limit", opt.hourglass_energy_limit);
+    require_positive("energy_balance_limit", opt.energy_balance_limit);
     require_positive("penalty_scale", opt.penalty_scale);
     if (!(opt.erosion_plastic_strain > 0)) throw invalid_argument("erosion_plastic_strain", opt.erosion_plastic_strain, "> 0");
     const real rho0 = eos_.reference_density_kg_m3();
@@ -142,6 +153,7 @@ class Solver {
     v_.assign(N, vec3::Zero());
     a_.assign(N, vec3::Zero());
     ext_.assign(N, vec3::Zero());
+    fext_used_.assign(N, vec3::Zero());
     mass_.assign(N, 0.0);
     mask_.assign(N, 0);
     pmask_.assign(N, 0);
@@ -345,6 +357,12 @@ class Solver {
   real internal_energy_J() const { return ie_sync_; }
   real hourglass_energy_J() const { return hg_sync_; }
   real nonreflecting_work_J() const { return nrb_work_; }  ///< energy absorbed by the viscous boundaries
+  /// Work done on the solid by external forces, sphere contact and prescribed velocities (J, to t - dt).
+  real external_work_J() const { return eb_w_; }
+  /// Energy created so far: the balance (see the header) minus its initial value (J, at t - dt).
+  real energy_balance_error_J() const { return eb_err_; }
+  /// The scale the balance is checked against: the largest energy put in or held so far (J).
+  real energy_balance_scale_J() const { return eb_scale_; }
   real total_mass_kg() const {
     real m = 0;
     for (real x : mass_) m += x;
@@ -423,16 +441,22 @@ class Solver {
   real advance(real dt) {
     const real h = 0.5 * (dt_prev_ + dt);
     for (std::size_t k = 0; k < nrb_nodes_.size(); ++k) nrb_vold_[k] = v_[nrb_nodes_[k].node];
-    real ke = 0;
-#pragma omp parallel for reduction(+ : ke) if (nn_ > 4096)
+    real ke = 0, wcon = 0;
+#pragma omp parallel for reduction(+ : ke, wcon) if (nn_ > 4096)
     for (index_t i = 0; i < nn_; ++i) {
       const vec3 vold = v_[i];
       v_[i] += h * a_[i];
-      apply_constraints(i);
+      if (mask_[i] | pmask_[i]) {
+        const vec3 vfree = v_[i];
+        apply_constraints(i);
+        // work of the constraint's impulse over the step (zero on fixed and symmetry components)
+        wcon += mass_[i] * (v_[i] - vfree).dot(v_[i]);
+      }
       // kinetic energy at t^n from the mean of the half-step velocities, in step with the
       // internal energy of t^n (a half-step kinetic energy is off by O(omega dt))
       ke += 0.125 * mass_[i] * (vold + v_[i]).squaredNorm();
     }
+    w_in_ += wcon;
     // Lysmer-Kuhlemeyer dashpots, implicit (trapezoidal in v, unconditionally stable):
     // (m + h C / 2) v_new = (m - h C / 2) v_old + h m a, a without the dashpot force
     for (std::size_t k = 0; k < nrb_nodes_.size(); ++k) {
@@ -450,6 +474,7 @@ class Solver {
     ke_ = ke;
     ie_sync_ = ie_;
     hg_sync_ = hge_total_;
+    check_energy_balance();
     for (auto& w : walls_) {
       real impulse = 0;
       for (index_t i = 0; i < nn_; ++i) {
@@ -457,11 +482,19 @@ class Solver {
         if (w.side * (xn - w.coord) < 0) {
           const real vn = (w.coord - x_[i][w.axis]) / dt;
           impulse += mass_[i] * (vn - v_[i][w.axis]);
+          // kinetic energy the wall takes out of the half-step velocity (a dissipation)
+          wall_loss_ += 0.5 * mass_[i] * (v_[i][w.axis] * v_[i][w.axis] - vn * vn);
           v_[i][w.axis] = vn;
         }
       }
       w.force_N = -impulse / dt;
     }
+    // first half of the trapezoidal work of the forces of t^n over t^n .. t^n + dt
+    real wf = 0;
+#pragma omp parallel for reduction(+ : wf) if (nn_ > 4096)
+    for (index_t i = 0; i < nn_; ++i) wf += fext_used_[i].dot(v_[i]);
+    for (const auto& [i, fx] : extra_) wf += fx.dot(v_[i]);
+    w_in_ += 0.5 * dt * wf;
     for (auto& s : spheres_) {
       s.velocity_m_s += h * s.force_N / s.mass_kg;
       s.position_m += dt * s.velocity_m_s;
@@ -632,7 +665,12 @@ class Solver {
       volume_gradient(xe, dV, bad_det);
       throw instability_error(steps_, t_, "element " + std::to_string(bad), "Jacobian determinant (centre)", bad_det, "> 0");
     }
-    if (any_failed) erode_failed();
+    if (any_failed) {
+      // the eroded elements' energies leave the live sums and are booked as eroded
+      const auto [ie_gone, hg_gone] = erode_failed();
+      ie -= ie_gone;
+      hg -= hg_gone;
+    }
     ie_ = ie;
     hge_total_ = hg;
     // the element whose transit limit is smallest, for messages (cheap: only when asked below)
@@ -653,9 +691,12 @@ class Solver {
     }
     contact_and_boundaries(dt);
     index_t badnode = nn_;
-#pragma omp parallel for reduction(min : badnode) if (nn_ > 4096)
+    real wf = 0;
+#pragma omp parallel for reduction(min : badnode) reduction(+ : wf) if (nn_ > 4096)
     for (index_t i = 0; i < nn_; ++i) {
       vec3 f = ext_[i];
+      fext_used_[i] = ext_[i];
+      wf += ext_[i].dot(v_[i]);
       for (index_t k = node_ptr_[i]; k < node_ptr_[i + 1]; ++k) {
         const index_t r = node_ref_[k];
         if (alive_[r / 8]) f += fe_[r];
@@ -665,7 +706,12 @@ class Solver {
       a_[i] = a;
     }
     // extra forces gathered serially (boundary and contact lists are short)
-    for (const auto& [i, fx] : extra_) a_[i] += fx / mass_[i];
+    for (const auto& [i, fx] : extra_) {
+      a_[i] += fx / mass_[i];
+      wf += fx.dot(v_[i]);
+    }
+    // second half of the trapezoidal work over the step just taken (forces of t^n+1, v^n+1/2)
+    w_in_ += 0.5 * dt * wf;
     if (badnode < nn_)
       throw instability_error(steps_, t_, "node " + std::to_string(badnode), "acceleration", a_[badnode].norm(), "finite");
     if (!spheres_.empty()) dt_min = std::min(dt_limit_, contact_dt_limit_);
@@ -684,7 +730,8 @@ class Solver {
     }
   }
 
-  void erode_failed() {
+  std::pair<real, real> erode_failed() {
+    real ie_gone = 0, hg_gone = 0;
     for (index_t e = 0; e < ne_; ++e) {
       if (!failed_[e] || !alive_[e]) continue;
       alive_[e] = 0;
@@ -693,6 +740,9 @@ class Solver {
       eroded_.volume_m3 += V0_[e];
       eroded_.mass_kg += me_[e];
       eroded_.internal_energy_J += Eint_[e];
+      eroded_hg_ += hge_[e];
+      ie_gone += Eint_[e];
+      hg_gone += hge_[e];
       for (index_t id : conn(e)) {
         eroded_.kinetic_energy_J += 0.5 * (me_[e] / 8.0) * v_[id].squaredNorm();
         --live_count_[id];
@@ -700,6 +750,33 @@ class Solver {
       s_[e].setZero();
       p_[e] = q_[e] = 0;
       surface_dirty_ = true;
+    }
+    return {ie_gone, hg_gone};
+  }
+
+  /// The energy-balance check (header comment), at t^n with the energies of t^n.
+  void check_energy_balance() {
+    const real held = ke_ + ie_sync_ + hg_sync_ + eroded_.internal_energy_J + eroded_hg_ + nrb_work_ + wall_loss_;
+    const real b = held - w_in_;
+    if (!eb_started_) {
+      eb_started_ = true;
+      eb_b0_ = b;
+    }
+    eb_err_ = b - eb_b0_;
+    eb_w_ = w_in_;
+    // scale: the largest energy put in or held so far (the spheres' kinetic energy counts: it is
+    // what contact can put in), never the round-off of a body still at rest
+    real sphere_ke = 0;
+    for (const auto& sp : spheres_) sphere_ke += 0.5 * sp.mass_kg * sp.velocity_m_s.squaredNorm();
+    eb_scale_ = std::max({eb_scale_, eb_b0_ + w_in_, held + sphere_ke});
+    if (!std::isfinite(b) || (eb_scale_ > 0 && eb_err_ > opt_.energy_balance_limit * eb_scale_)) {
+      index_t fast = 0;
+      for (index_t i = 1; i < nn_; ++i)
+        if (v_[i].squaredNorm() > v_[fast].squaredNorm()) fast = i;
+      throw instability_error(steps_, t_, "mesh (fastest node " + std::to_string(fast) + ")", "energy balance",
+                              eb_scale_ > 0 ? eb_err_ / eb_scale_ : eb_err_,
+                              awj::detail::to_text(opt_.energy_balance_limit) + " of the largest energy put in or held, " +
+                                  awj::detail::to_text(eb_scale_) + " J");
     }
   }
 
@@ -811,7 +888,7 @@ class Solver {
   solver_options opt_;
   hex_mesh mesh_;
   index_t nn_ = 0, ne_ = 0;
-  std::vector<vec3> x_, X0_, v_, a_, ext_, pv_;
+  std::vector<vec3> x_, X0_, v_, a_, ext_, pv_, fext_used_;
   std::vector<real> mass_;
   std::vector<unsigned char> mask_, pmask_;
   std::vector<int> live_count_;
@@ -837,6 +914,9 @@ class Solver {
   real t_ = 0, dt_prev_ = 0, dt_limit_ = 0, contact_dt_limit_ = std::numeric_limits<real>::infinity();
   index_t steps_ = 0, dt_element_ = 0;
   real ke_ = 0, ie_ = 0, hge_total_ = 0, ie_sync_ = 0, hg_sync_ = 0, nrb_work_ = 0, peak_energy_ = 0, peak_ie_ = 0;
+  // energy balance: work put in, eroded hourglass energy, wall losses, B(0), created energy, scale
+  real w_in_ = 0, eroded_hg_ = 0, wall_loss_ = 0, eb_b0_ = 0, eb_err_ = 0, eb_scale_ = 0, eb_w_ = 0;
+  bool eb_started_ = false;
 
   // ---- checkpoint (issue 11; docs/reliability.md) ------------------------------------------
   // The state: nodal kinematics, prescribed velocities and constraints, element stresses,
@@ -865,6 +945,9 @@ class Solver {
     const std::array<real, 12> sc{t_, dt_prev_, dt_limit_, contact_dt_limit_, ke_, ie_, hge_total_, ie_sync_, hg_sync_, nrb_work_, peak_energy_, peak_ie_};
     w.value<std::array<real, 12>>(p + ".scalars", sc);
     w.value<std::array<index_t, 2>>(p + ".counters", std::array<index_t, 2>{steps_, dt_element_});
+    w.vector(p + ".fext_used_", fext_used_);
+    w.value<std::array<real, 8>>(p + ".energy_balance",
+                                 std::array<real, 8>{w_in_, eroded_hg_, wall_loss_, eb_b0_, eb_err_, eb_scale_, eb_started_ ? 1.0 : 0.0, eb_w_});
   }
   /// Restores a state written by save() into a solver built on the same mesh with the same set-up;
   /// every array is read and its length checked before any member changes.
@@ -924,6 +1007,8 @@ class Solver {
     const auto flags = r.template value<std::uint8_t>(p + ".flags");
     const auto scal = r.template value<std::array<real, 12>>(p + ".scalars");
     const auto cnt = r.template value<std::array<index_t, 2>>(p + ".counters");
+    decltype(fext_used_) fu; get("fext_used_", fu, N);
+    const auto eb = r.template value<std::array<real, 8>>(p + ".energy_balance");
     if (!std::isfinite(scal[0]) || cnt[0] < 0) throw io_error(r.origin(), "FEM checkpoint: time or step out of range");
     x_ = std::move(x); v_ = std::move(v); a_ = std::move(a); ext_ = std::move(ext); pv_ = std::move(pv); mass_ = std::move(mass);
     mask_ = std::move(mask); pmask_ = std::move(pmask); live_count_ = std::move(live); V_ = std::move(V); me_ = std::move(me);
@@ -939,6 +1024,10 @@ class Solver {
     hge_total_ = scal[6]; ie_sync_ = scal[7]; hg_sync_ = scal[8]; nrb_work_ = scal[9]; peak_energy_ = scal[10]; peak_ie_ = scal[11];
     steps_ = cnt[0];
     dt_element_ = cnt[1];
+    fext_used_ = std::move(fu);
+    w_in_ = eb[0]; eroded_hg_ = eb[1]; wall_loss_ = eb[2]; eb_b0_ = eb[3]; eb_err_ = eb[4]; eb_scale_ = eb[5];
+    eb_started_ = eb[6] != 0;
+    eb_w_ = eb[7];
   }
 };
 

@@ -117,9 +117,47 @@ TEST_CASE("fem: kinetic plus internal plus hourglass energy is conserved in an e
     worst = std::max(worst, std::abs(Et - E0) / E0);
     min_ke = std::min(min_ke, s.kinetic_energy_J());
   }
-  MESSAGE("energy drift " << worst << " of " << E0 << " J over 3000 steps, min KE " << min_ke);
+  MESSAGE("energy drift " << worst << " of " << E0 << " J over 3000 steps, min KE " << min_ke << ", energy-balance error "
+                           << s.energy_balance_error_J() / s.energy_balance_scale_J());
   CHECK(min_ke < 0.5 * E0);  // the beam really exchanged kinetic and strain energy
   CHECK(worst < 1e-2);
+  // the solver's own balance (no external work here) sees the same drift, far below its limit
+  CHECK(std::abs(s.energy_balance_error_J()) < 1e-2 * s.energy_balance_scale_J());
+}
+
+TEST_CASE("fem: the energy balance books the work of external forces and prescribed velocities") {
+  SUBCASE("a free cube under a constant force: the trapezoidal work equals the kinetic energy") {
+    // rigid acceleration, no deformation: KE(t^n) - KE(0) = W(t^n) exactly for uniform steps;
+    // what is left is the start-up of the first half step, m a^2 dt^2 / 32 against W = m a^2 t^2
+    // / 2, i.e. 1 / (16 n^2) = 1.6e-6 after n = 200 steps: bound 1e-5 of W
+    solver_options o;
+    o.q_linear = 0;  // a round-off compression would switch the linear bulk viscosity's damping, and the limit, on and off
+    auto s = make_bar(1e-3, 1, 1e-3, 1, o);
+    for (index_t i = 0; i < 8; ++i) s.set_external_force(i, vec3(1.0, 0, 0));
+    const real dt = s.stable_dt_s();
+    for (int k = 0; k < 200; ++k) s.step(dt);
+    MESSAGE("work " << s.external_work_J() << " J, KE " << s.kinetic_energy_J() << " J, balance error " << s.energy_balance_error_J() << " J");
+    CHECK(s.external_work_J() > 0);
+    CHECK(s.kinetic_energy_J() == doctest::Approx(s.external_work_J()).epsilon(1e-5));
+    CHECK(std::abs(s.energy_balance_error_J()) < 1e-5 * s.external_work_J());
+  }
+  SUBCASE("a bar stretched by a prescribed end velocity: the work goes into kinetic and internal energy") {
+    // one end fixed, the other pulled at 1 m/s over 1500 steps: the work of the constraint's
+    // impulses is booked (J . v_p); the balance error is then the central-difference error of the
+    // energies, (omega dt)^2 / 4 of the energy in the highest modes, the 1 % of the elastic
+    // energy test, plus the half-step lag of the booked impulse work (P dt per step, 1 / 1500 of
+    // W): bound 1 % of the work
+    auto s = make_bar(10e-3, 10, 1e-3, 2);
+    s.fix(s.nodes_where([](const vec3& x) { return x.x() < 1e-9; }), dof_all);
+    s.prescribe_velocity(s.nodes_where([](const vec3& x) { return x.x() > 10e-3 - 1e-9; }), dof_x, vec3(1.0, 0, 0));
+    for (int k = 0; k < 1500; ++k) s.step();
+    const real W = s.external_work_J();
+    MESSAGE("work " << W << " J, KE " << s.kinetic_energy_J() << " J, IE " << s.internal_energy_J() << " J, balance error "
+                    << s.energy_balance_error_J() << " J");
+    CHECK(W > 0);
+    CHECK(s.internal_energy_J() > 0.3 * W);
+    CHECK(std::abs(s.energy_balance_error_J()) < 1e-2 * W);
+  }
 }
 
 TEST_CASE("fem: patch test: a linear velocity field on a distorted mesh gives uniform stress and no interior force") {

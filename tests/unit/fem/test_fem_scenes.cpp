@@ -128,6 +128,10 @@ TEST_CASE("fem: erosion deletes failed elements and books their volume, mass and
   CHECK(er.internal_energy_J > 0);
   CHECK(s.total_mass_kg() == doctest::Approx(m0).epsilon(1e-14));
   CHECK(s.momentum_kg_m_s().norm() < 1e-10 * pscale);
+  // a plastic run with erosion closes the energy balance (kinetic + internal + hourglass + what
+  // erosion removed, no external work) within the solver's default 5 % (it would have thrown)
+  MESSAGE("energy-balance error " << s.energy_balance_error_J() / s.energy_balance_scale_J() << " of " << s.energy_balance_scale_J() << " J");
+  CHECK(std::abs(s.energy_balance_error_J()) < 0.05 * s.energy_balance_scale_J());
   // deleted elements are gone from the surface
   std::vector<std::array<index_t, 3>> tris;
   std::vector<index_t> owner;
@@ -169,4 +173,8 @@ TEST_CASE("fem: a rigid sphere bouncing on a free block conserves momentum and i
   CHECK(!r.active);
   CHECK(r.rebound_velocity_m_s.z() > 0);
   CHECK(r.max_force_N > 0);
+  // the work of the contact on the block is booked: balance within the default 5 % of it
+  MESSAGE("contact work " << s.external_work_J() << " J, energy-balance error " << s.energy_balance_error_J() << " J");
+  CHECK(s.external_work_J() > 0);
+  CHECK(std::abs(s.energy_balance_error_J()) < 0.05 * s.energy_balance_scale_J());
 }

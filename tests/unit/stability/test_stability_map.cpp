@@ -41,11 +41,30 @@ using Bar = fem::Solver<fem::LinearElastic, fem::LinearBulk, fem::FlanaganBelyts
 constexpr real E = 210e9, nu = 0.30, rho0 = 7850;
 // the map's FEM step case: a 10 x 1 x 1 mm steel bar, one element (1 mm) or 2 x 2 elements across,
 // in its first free axial mode
-Bar vibrating_bar(index_t across = 1) {
+Bar vibrating_bar(index_t across = 1, fem::step_bound bound = fem::step_bound::element_eigenvalue) {
+  fem::solver_options o;
+  o.bound = bound;
   Bar s(fem::box_mesh(vec3::Zero(), vec3(10e-3, 1e-3, 1e-3), {10, across, across}), fem::LinearElastic(E, nu), fem::LinearBulk::from_E_nu(rho0, E, nu),
-        fem::FlanaganBelytschkoViscous(0.1));
+        fem::FlanaganBelytschkoViscous(0.1), fem::NoDamage{}, o);
   for (index_t i = 0; i < s.node_count(); ++i) s.set_velocity({i}, vec3(std::cos(units::pi * s.positions()[i].x() / 10e-3), 0, 0));
   return s;
+}
+// runs the bar 2000 steps at f x its limit; returns the quantity of the instability_error, or
+// "none" with the largest relative drift of KE + IE + HG from the initial kinetic energy
+std::string run_bar(Bar s, real f, real* drift = nullptr) {
+  real E0 = 0;
+  for (index_t i = 0; i < s.node_count(); ++i) E0 += 0.5 * s.nodal_masses()[i] * s.velocities()[i].squaredNorm();
+  real worst = 0;
+  try {
+    for (int k = 0; k < 2000; ++k) {
+      s.step(f * s.transit_limit_s());
+      worst = std::max(worst, std::abs(s.kinetic_energy_J() + s.internal_energy_J() + s.hourglass_energy_J() - E0) / E0);
+    }
+  } catch (const instability_error& e) {
+    return e.quantity();
+  }
+  if (drift) *drift = worst;
+  return "none";
 }
 // the map's FEM hourglass case: a rigid garnet sphere at 20 m/s on a free steel block of 50 um
 // hexahedra; the Hertz contact radius (~12 um at R = 0.1 mm) is far below the element size
@@ -132,26 +151,37 @@ TEST_CASE("stability: FEM a step above the transit limit raises instability_erro
   }
 }
 
-TEST_CASE("stability: FEM a bar one element thick blows up below the transit limit and the Jacobian detector stops it") {
-  // the map's finding: with one 1 mm element across (free lateral faces) the central-difference
-  // step is unstable from about 0.8 of the transit limit l / (Q + sqrt(Q^2 + c^2)), so even
-  // step()'s safety 0.9 blows up (step 51 in the map); with 2 x 2 elements across the same bar
-  // runs at 0.9 (energy within 0.8 % over 2000 steps in the map; at 1.0 its energy grows without
-  // any detector firing: the blind spot docs/stability.md reports). The blow-up must be caught as
-  // a negative Jacobian, never as a NaN. If the FEM step bound is made safe for such meshes this
-  // test fails and the map must be re-run.
-  auto jacobian_stops = [](Bar s, real f) {
-    try {
-      for (int k = 0; k < 2000; ++k) s.step(f * s.transit_limit_s());
-    } catch (const instability_error& e) {
-      return e.quantity() == "Jacobian determinant (centre)";
-    }
-    return false;
-  };
-  CHECK(jacobian_stops(vibrating_bar(1), 1.0));
-  CHECK(jacobian_stops(vibrating_bar(1), 0.9));
-  CHECK_FALSE(jacobian_stops(vibrating_bar(1), 0.5));
-  CHECK_FALSE(jacobian_stops(vibrating_bar(2), 0.9));
+TEST_CASE("stability: FEM a bar one element thick runs at the default step and blows up at the old face-length step") {
+  // the map's finding of session 2: with one 1 mm element across (free lateral faces) the
+  // central difference is unstable above 0.733 of the face-length transit limit V / A_max / c_p,
+  // because the free element's highest mode, the uniform dilatation, has w = 2 c_p / h
+  // sqrt((1 + nu) / (1 - nu)). The default bound (element_eigenvalue, solver.hpp) is exact for it
+  // and an upper bound for any mesh (Irons & Treharne), so step()'s 0.9 runs on both sections.
+  // The drift of KE + IE + HG is the central difference's measure error, (omega dt)^2 / 4 of the
+  // energy in each mode: 0.81 for modes at 0.9 of the limit, which the Poisson coupling of the
+  // axial mode feeds with a few % on the one-element section; stated bound 5 %, the energy-balance
+  // check's default (a blow-up grows without bound: 2.4e5-fold in the case below). At 0.9 of the old
+  // face-length limit the same bar blows up and a detector must stop it (since this session the
+  // energy balance fires first; before, the negative Jacobian did), never a NaN.
+  real d1 = 1, d2 = 1;
+  CHECK(run_bar(vibrating_bar(1), 0.9, &d1) == "none");
+  CHECK(run_bar(vibrating_bar(2), 0.9, &d2) == "none");
+  MESSAGE("energy drift at 0.9 of the default bound: " << d1 << " (1 across), " << d2 << " (2 x 2)");
+  CHECK(d1 < 0.05);
+  CHECK(d2 < 0.05);
+  const std::string old = run_bar(vibrating_bar(1, fem::step_bound::face_length), 0.9);
+  MESSAGE("one across at 0.9 of the face-length limit: " << old);
+  CHECK((old == "energy balance" || old == "Jacobian determinant (centre)"));
+  CHECK(run_bar(vibrating_bar(1, fem::step_bound::face_length), 0.5) == "none");
+}
+
+TEST_CASE("stability: FEM the energy-balance check stops the blow-up at exactly the face-length limit that no other detector saw") {
+  // the map's blind spot of session 2: 2 x 2 elements across, f = 1.0 of the face-length limit
+  // (0.5 mm / c_p, above this section's true limit of about 0.95 of it): the energy grew
+  // 2.4e5-fold in 2000 steps with no inverted element and no NaN. The energy balance must stop it
+  // (5 % of the energy put in); at 0.9 of the same limit (energy within 0.8 % in the map) it runs.
+  CHECK(run_bar(vibrating_bar(2, fem::step_bound::face_length), 1.0) == "energy balance");
+  CHECK(run_bar(vibrating_bar(2, fem::step_bound::face_length), 0.9) == "none");
 }
 
 TEST_CASE("stability: FEM an under-resolved sphere contact trips the hourglass-energy check with the viscous and the stiffness form") {
