@@ -356,6 +356,9 @@ class Solver {
   real kinetic_energy_J() const { return ke_; }
   real internal_energy_J() const { return ie_sync_; }
   real hourglass_energy_J() const { return hg_sync_; }
+  /// Kinetic energy in the elements' hourglass modes (J, at the last half step), measured with
+  /// or without hourglass control: sum_e m_e / 16 sum_a |q_a|^2 / |gamma_a|^2.
+  real hourglass_kinetic_energy_J() const { return hgk_; }
   real nonreflecting_work_J() const { return nrb_work_; }  ///< energy absorbed by the viscous boundaries
   /// Work done on the solid by external forces, sphere contact and prescribed velocities (J, to t - dt).
   real external_work_J() const { return eb_w_; }
@@ -449,8 +452,9 @@ class Solver {
       if (mask_[i] | pmask_[i]) {
         const vec3 vfree = v_[i];
         apply_constraints(i);
-        // work of the constraint's impulse over the step (zero on fixed and symmetry components)
-        wcon += mass_[i] * (v_[i] - vfree).dot(v_[i]);
+        // work of the constraint's impulse J at t^n, trapezoidal like a force: J . (v^n-1/2 +
+        // v^n+1/2) / 2 (zero on fixed and symmetry components)
+        wcon += mass_[i] * (v_[i] - vfree).dot(0.5 * (vold + v_[i]));
       }
       // kinetic energy at t^n from the mean of the half-step velocities, in step with the
       // internal energy of t^n (a half-step kinetic energy is off by O(omega dt))
@@ -481,9 +485,13 @@ class Solver {
         const real xn = x_[i][w.axis] + dt * v_[i][w.axis];
         if (w.side * (xn - w.coord) < 0) {
           const real vn = (w.coord - x_[i][w.axis]) / dt;
-          impulse += mass_[i] * (vn - v_[i][w.axis]);
-          // kinetic energy the wall takes out of the half-step velocity (a dissipation)
-          wall_loss_ += 0.5 * mass_[i] * (v_[i][w.axis] * v_[i][w.axis] - vn * vn);
+          const real J = mass_[i] * (vn - v_[i][w.axis]);
+          impulse += J;
+          // the wall's work, trapezoidal like a force at t^n: -J (v^n-1/2 + v^n+1/2) / 2 is
+          // dissipated (v^n-1/2 from the kick just made; a node pushed against the wall from rest
+          // loses nothing, a node stopped from v loses m v^2 / 2)
+          const real vprev = v_[i][w.axis] - h * a_[i][w.axis];
+          wall_loss_ -= 0.5 * J * (vprev + vn);
           v_[i][w.axis] = vn;
         }
       }
@@ -513,8 +521,8 @@ class Solver {
     real dt_min = std::numeric_limits<real>::infinity();
     index_t bad = ne_, any_failed = 0;
     real bad_det = 0;
-    real ie = 0, hg = 0;
-#pragma omp parallel for reduction(min : dt_min, bad) reduction(+ : ie, hg, any_failed) schedule(static) if (ne_ > 512)
+    real ie = 0, hg = 0, hgk = 0;
+#pragma omp parallel for reduction(min : dt_min, bad) reduction(+ : ie, hg, hgk, any_failed) schedule(static) if (ne_ > 512)
     for (index_t e = 0; e < ne_; ++e) {
       if (!alive_[e]) continue;
       const auto& cn = conn(e);
@@ -556,8 +564,12 @@ class Solver {
         const real ce = eos_.sound_speed_m_s(rho, e_[e]);
         const real cq = std::sqrt(ce * ce + 4.0 / 3.0 * G_ / rho);
         const real q = trD < 0 ? rho * l * (C0 * l * trD * trD + C1 * cq * (-trD)) : 0.0;
+        // trapezoidal in q like the stress (the q of t^n acted over the first half of the step):
+        // booking only the new q created energy at the onset of a shock (5 % of a Taylor bar's
+        // kinetic energy in 13 steps, found by the energy-balance check)
+        const real q_old = q_[e];
         q_[e] = q;
-        Eint += 0.5 * ((s_rot + s).cwiseProduct(de)).sum() * V - q * dVol;
+        Eint += 0.5 * ((s_rot + s).cwiseProduct(de)).sum() * V - 0.5 * (q_old + q) * dVol;
         const real p_old = p_[e];
         const real p_pred = eos_.pressure_Pa(rho, (Eint - p_old * dVol) / me_[e]);
         Eint -= 0.5 * (p_old + p_pred) * dVol;
@@ -603,6 +615,17 @@ class Solver {
           qa += gam[a][I] * ve[I];
         }
         for (int k = 0; k < 3; ++k) qh[3 * a + k] = qa[k];
+      }
+      // kinetic energy of the hourglass modes (measured whatever the control, also with none):
+      // the element's share of the nodal masses, m_e / 8, times |q_a|^2 / |gamma_a|^2 / 2
+      {
+        real t = 0;
+        for (int a = 0; a < 4; ++a) {
+          real gg = 0;
+          for (int I = 0; I < 8; ++I) gg += gam[a][I] * gam[a][I];
+          if (gg > 0) t += (qh[3 * a] * qh[3 * a] + qh[3 * a + 1] * qh[3 * a + 1] + qh[3 * a + 2] * qh[3 * a + 2]) / gg;
+        }
+        hgk += me_[e] / 16.0 * t;
       }
       real* hist = HS > 0 ? &hist_[static_cast<std::size_t>(HS) * e] : nullptr;
       real Qold[12] = {};
@@ -673,6 +696,7 @@ class Solver {
     }
     ie_ = ie;
     hge_total_ = hg;
+    hgk_ = hgk;
     // the element whose transit limit is smallest, for messages (cheap: only when asked below)
     dt_limit_ = dt_min;
     real sphere_ke = 0;
@@ -917,6 +941,7 @@ class Solver {
   // energy balance: work put in, eroded hourglass energy, wall losses, B(0), created energy, scale
   real w_in_ = 0, eroded_hg_ = 0, wall_loss_ = 0, eb_b0_ = 0, eb_err_ = 0, eb_scale_ = 0, eb_w_ = 0;
   bool eb_started_ = false;
+  real hgk_ = 0;
 
   // ---- checkpoint (issue 11; docs/reliability.md) ------------------------------------------
   // The state: nodal kinematics, prescribed velocities and constraints, element stresses,
