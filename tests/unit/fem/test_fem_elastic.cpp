@@ -94,7 +94,7 @@ TEST_CASE("fem: kinetic plus internal plus hourglass energy is conserved in an e
   // control (conservative). What is left is the central-difference error of the energy balance
   // (kinetic energy at t^n from the mean of the two half-step velocities), of relative size
   // (omega dt)^2 / 4 for a mode of frequency omega: the fundamental has omega = pi c_bar / L =
-  // 8.1e5 rad/s, dt = 1.5e-7 s, so about 0.4 %, and the Poisson coupling excites some higher
+  // 8.1e5 rad/s, dt = 1.4e-7 s (1.5e-7 with the session-2 face-length bound), so about 0.4 %, and the Poisson coupling excites some higher
   // modes. Stated bound: 1 % of the initial kinetic energy, over 3000 steps (about 12 periods);
   // a missing or spurious force term (or energy term) shows up as a secular drift far above it.
   solver_options opt;

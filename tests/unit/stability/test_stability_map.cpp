@@ -210,4 +210,9 @@ TEST_CASE("stability: FEM without hourglass control no detector fires and the sp
   REQUIRE(!s.impacts().empty());
   CHECK(s.hourglass_energy_J() == 0);
   CHECK(s.spheres()[0].velocity_m_s.z() < 0);
+  // nor can the energy balance see it: zero-energy modes create no energy (docs/stability.md);
+  // the hourglass modes do carry kinetic energy, but as much as under an under-resolved contact
+  // with control on, so that measure is no detector either
+  CHECK(std::abs(s.energy_balance_error_J()) < 0.05 * s.energy_balance_scale_J());
+  CHECK(s.hourglass_kinetic_energy_J() > 0);
 }
