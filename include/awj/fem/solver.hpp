@@ -12,8 +12,25 @@
 //   corrector pass), bulk viscosity q = rho l (C0 l tr(D)^2 + C1 c |tr(D)|) in compression
 //   (von Neumann & Richtmyer 1950, with the linear term of Landshoff 1955; C0 = 1.5, C1 = 0.06 as
 //   in DYNA3D), hourglass forces from the HourglassControl policy.
-// Step: dt = safety * min_e l_e / (Q + sqrt(Q^2 + c^2)), l_e = V / (largest face area),
-//   Q = C1 c + C0 l |tr D| in compression (Hallquist, LS-DYNA theory manual, sec. 22).
+// Step (default, step_bound::element_eigenvalue): dt = safety * min_e 2 / (w_e (xi_e + sqrt(1 + xi_e^2))),
+//   the central-difference limit of a damped mode (Belytschko, Liu & Moran 2000, sec. 6.3) with
+//   an upper bound w_e of the element's highest frequency under lumped mass rho V / 8 per node:
+//     w_e^2 <= (8 / rho) (lambda+ tr G + 2 G_s lmax(G)) + 8 k_hg lmax(Gamma) / (rho V),
+//   G = sum_I b_I b_I^T (b_I = dV/dx_I / V), from eps:C:eps = lambda tr(eps)^2 + 2 G_s |eps|^2 with
+//   tr(eps)^2 <= |v|^2 tr G and |eps|^2 <= |v|^2 lmax(G) (Cauchy-Schwarz); lmax(G) <= tr G / 3 +
+//   sqrt(2/3) |dev G| (exact when the two smaller eigenvalues are equal, e.g. any box); k_hg the
+//   stiffness-form hourglass stiffness, Gamma the 4 x 4 Gram matrix of the hourglass vectors
+//   (Gershgorin). Damping ratio xi_e = (8 / rho) (eta_q tr G + c_hg lmax(Gamma) / V) / (2 w_e),
+//   eta_q = rho l (C0 l |tr D| + C1 c) the bulk viscosity's coefficient in compression, c_hg the
+//   viscous-form hourglass damping. Bound for the mesh: the highest frequency of an assembly is at
+//   most the largest element one (Irons & Treharne 1971), so the step is stable for any valid mesh.
+//   It is exact for a free cube (uniform dilatation: w^2 = 4 (3 lambda + 2 G_s) / (rho h^2)), which
+//   is (1 - nu) / (1 + nu) of (2 c_p / h)^2 (0.733 in dt at nu = 0.3), and conservative in the
+//   interior of a regular mesh (where 2 c_p / h is the highest frequency).
+//   step_bound::face_length (LS-DYNA's default for solids; Hallquist, LS-DYNA theory manual,
+//   sec. 22): l_e = V / (largest face area), dt = l_e / (Q + sqrt(Q^2 + c_p^2)), Q = C1 c + C0 l
+//   |tr D| in compression. It is about 1 / 0.733 longer, but a mesh one element thick with free
+//   faces (and a single free element) is unstable above 0.733 of it (docs/stability.md).
 // Failure: damage from the DamageModel; an element at D >= 1 (or above the optional erosion
 //   plastic strain) is deleted; its volume, mass, kinetic and internal energy are booked in
 //   eroded(). Nodes keep their lumped mass (total mass and momentum stay exact); a node left with
@@ -26,7 +43,14 @@
 //   reaction acts on the sphere; each impact is recorded (impact_record).
 // Instability detection: non-positive Jacobian, non-finite acceleration, hourglass energy above
 //   hourglass_energy_limit of the internal energy, a user step above the transit limit: each an
-//   awj::instability_error naming the element (or node) and the limit.
+//   awj::instability_error naming the element (or node) and the limit. Energy balance: every step
+//   B = KE + IE + HG + (IE + HG of eroded elements) + (boundary dashpots, rigid walls) - W, W the
+//   work of the external forces, sphere contact and prescribed velocities (trapezoidal in the
+//   forces, so a free mass under a constant force balances exactly); energy created, B - B(0),
+//   above energy_balance_limit x the largest energy put in or held so far (max of B(0) + W and of
+//   the held energies plus the spheres' kinetic energy), stops the run
+//   (quantity "energy balance"). A blow-up creates energy exponentially; a stable explicit run
+//   only drifts (docs/stability.md).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -74,12 +98,22 @@ struct erosion_totals {
   real volume_m3 = 0, mass_kg = 0, kinetic_energy_J = 0, internal_energy_J = 0;
 };
 
+/// How the element stability limit of the step is estimated (solver.hpp header comment).
+enum class step_bound {
+  element_eigenvalue,  ///< bound of the element's highest frequency: stable for any valid mesh (default)
+  face_length          ///< LS-DYNA's V / largest face area: up to 1/0.733 longer, unstable on one-element-thick free sections
+};
+
 struct solver_options {
-  real safety = 0.9;                   ///< fraction of the element transit time used as the step
+  real safety = 0.9;                   ///< fraction of the element stability limit used as the step
+  step_bound bound = step_bound::element_eigenvalue;
   real q_quadratic = 1.5;              ///< bulk viscosity C0
   real q_linear = 0.06;                ///< bulk viscosity C1
   real hourglass_energy_limit = 0.1;   ///< hourglass / peak internal energy above which the run stops
   real hourglass_check_floor = 0.01;   ///< the check starts once internal energy > floor * peak total energy
+  /// energy created (balance above its initial value) / largest energy put in, above which the run
+  /// stops; 0.05: stable runs drift by at most 3 % (docs/stability.md), a blow-up grows exponentially
+  real energy_balance_limit = 0.05;
   real erosion_plastic_strain = std::numeric_limits<real>::infinity();
   real penalty_scale = 1.0;            ///< sphere contact stiffness factor
   vec3 surface_normal = vec3::UnitZ(); ///< outward normal used for crater depths of impacts
@@ -107,6 +141,7 @@ class Solver {
     require_non_negative("q_quadratic", opt.q_quadratic);
     require_non_negative("q_linear", opt.q_linear);
     require_positive("hourglass_energy_limit", opt.hourglass_energy_limit);
+    require_positive("energy_balance_limit", opt.energy_balance_limit);
     require_positive("penalty_scale", opt.penalty_scale);
     if (!(opt.erosion_plastic_strain > 0)) throw invalid_argument("erosion_plastic_strain", opt.erosion_plastic_strain, "> 0");
     const real rho0 = eos_.reference_density_kg_m3();
@@ -118,6 +153,7 @@ class Solver {
     v_.assign(N, vec3::Zero());
     a_.assign(N, vec3::Zero());
     ext_.assign(N, vec3::Zero());
+    fext_used_.assign(N, vec3::Zero());
     mass_.assign(N, 0.0);
     mask_.assign(N, 0);
     pmask_.assign(N, 0);
@@ -134,6 +170,7 @@ class Solver {
     q_.assign(E, 0.0);
     dmg_v_.assign(E, 0.0);
     hge_.assign(E, 0.0);
+    dte_.assign(E, std::numeric_limits<real>::infinity());
     alive_.assign(E, 1);
     failed_.assign(E, 0);
     st_.assign(E, model_.initial_state());
@@ -261,9 +298,18 @@ class Solver {
   real step(real dt_s) {
     ensure_initialised();
     require_positive("dt_s", dt_s);
-    if (dt_s > dt_limit_)
-      throw instability_error(steps_, t_, "element " + std::to_string(dt_element_), "time step", dt_s,
-                              "the element transit limit " + awj::detail::to_text(dt_limit_) + " s");
+    if (dt_s > dt_limit_) {
+      // the element whose limit binds (the sphere contact may bind instead: then the message says so)
+      real lim_e = std::numeric_limits<real>::infinity();
+      for (index_t e = 0; e < ne_; ++e)
+        if (alive_[e] && dte_[e] < lim_e) {
+          lim_e = dte_[e];
+          dt_element_ = e;
+        }
+      const bool contact = dt_limit_ < lim_e;
+      throw instability_error(steps_, t_, contact ? std::string("sphere contact penalty") : "element " + std::to_string(dt_element_), "time step", dt_s,
+                              "the element stability limit " + awj::detail::to_text(dt_limit_) + " s");
+    }
     return advance(dt_s);
   }
   /// Steps until time t_end_s (the last step shortened to land on it).
@@ -310,7 +356,16 @@ class Solver {
   real kinetic_energy_J() const { return ke_; }
   real internal_energy_J() const { return ie_sync_; }
   real hourglass_energy_J() const { return hg_sync_; }
+  /// Kinetic energy in the elements' hourglass modes (J, at the last half step), measured with
+  /// or without hourglass control: sum_e m_e / 16 sum_a |q_a|^2 / |gamma_a|^2.
+  real hourglass_kinetic_energy_J() const { return hgk_; }
   real nonreflecting_work_J() const { return nrb_work_; }  ///< energy absorbed by the viscous boundaries
+  /// Work done on the solid by external forces, sphere contact and prescribed velocities (J, to t - dt).
+  real external_work_J() const { return eb_w_; }
+  /// Energy created so far: the balance (see the header) minus its initial value (J, at t - dt).
+  real energy_balance_error_J() const { return eb_err_; }
+  /// The scale the balance is checked against: the largest energy put in or held so far (J).
+  real energy_balance_scale_J() const { return eb_scale_; }
   real total_mass_kg() const {
     real m = 0;
     for (real x : mass_) m += x;
@@ -389,16 +444,23 @@ class Solver {
   real advance(real dt) {
     const real h = 0.5 * (dt_prev_ + dt);
     for (std::size_t k = 0; k < nrb_nodes_.size(); ++k) nrb_vold_[k] = v_[nrb_nodes_[k].node];
-    real ke = 0;
-#pragma omp parallel for reduction(+ : ke) if (nn_ > 4096)
+    real ke = 0, wcon = 0;
+#pragma omp parallel for reduction(+ : ke, wcon) if (nn_ > 4096)
     for (index_t i = 0; i < nn_; ++i) {
       const vec3 vold = v_[i];
       v_[i] += h * a_[i];
-      apply_constraints(i);
+      if (mask_[i] | pmask_[i]) {
+        const vec3 vfree = v_[i];
+        apply_constraints(i);
+        // work of the constraint's impulse J at t^n, trapezoidal like a force: J . (v^n-1/2 +
+        // v^n+1/2) / 2 (zero on fixed and symmetry components)
+        wcon += mass_[i] * (v_[i] - vfree).dot(0.5 * (vold + v_[i]));
+      }
       // kinetic energy at t^n from the mean of the half-step velocities, in step with the
       // internal energy of t^n (a half-step kinetic energy is off by O(omega dt))
       ke += 0.125 * mass_[i] * (vold + v_[i]).squaredNorm();
     }
+    w_in_ += wcon;
     // Lysmer-Kuhlemeyer dashpots, implicit (trapezoidal in v, unconditionally stable):
     // (m + h C / 2) v_new = (m - h C / 2) v_old + h m a, a without the dashpot force
     for (std::size_t k = 0; k < nrb_nodes_.size(); ++k) {
@@ -416,18 +478,31 @@ class Solver {
     ke_ = ke;
     ie_sync_ = ie_;
     hg_sync_ = hge_total_;
+    check_energy_balance();
     for (auto& w : walls_) {
       real impulse = 0;
       for (index_t i = 0; i < nn_; ++i) {
         const real xn = x_[i][w.axis] + dt * v_[i][w.axis];
         if (w.side * (xn - w.coord) < 0) {
           const real vn = (w.coord - x_[i][w.axis]) / dt;
-          impulse += mass_[i] * (vn - v_[i][w.axis]);
+          const real J = mass_[i] * (vn - v_[i][w.axis]);
+          impulse += J;
+          // the wall's work, trapezoidal like a force at t^n: -J (v^n-1/2 + v^n+1/2) / 2 is
+          // dissipated (v^n-1/2 from the kick just made; a node pushed against the wall from rest
+          // loses nothing, a node stopped from v loses m v^2 / 2)
+          const real vprev = v_[i][w.axis] - h * a_[i][w.axis];
+          wall_loss_ -= 0.5 * J * (vprev + vn);
           v_[i][w.axis] = vn;
         }
       }
       w.force_N = -impulse / dt;
     }
+    // first half of the trapezoidal work of the forces of t^n over t^n .. t^n + dt
+    real wf = 0;
+#pragma omp parallel for reduction(+ : wf) if (nn_ > 4096)
+    for (index_t i = 0; i < nn_; ++i) wf += fext_used_[i].dot(v_[i]);
+    for (const auto& [i, fx] : extra_) wf += fx.dot(v_[i]);
+    w_in_ += 0.5 * dt * wf;
     for (auto& s : spheres_) {
       s.velocity_m_s += h * s.force_N / s.mass_kg;
       s.position_m += dt * s.velocity_m_s;
@@ -446,8 +521,8 @@ class Solver {
     real dt_min = std::numeric_limits<real>::infinity();
     index_t bad = ne_, any_failed = 0;
     real bad_det = 0;
-    real ie = 0, hg = 0;
-#pragma omp parallel for reduction(min : dt_min, bad) reduction(+ : ie, hg, any_failed) schedule(static) if (ne_ > 512)
+    real ie = 0, hg = 0, hgk = 0;
+#pragma omp parallel for reduction(min : dt_min, bad) reduction(+ : ie, hg, hgk, any_failed) schedule(static) if (ne_ > 512)
     for (index_t e = 0; e < ne_; ++e) {
       if (!alive_[e]) continue;
       const auto& cn = conn(e);
@@ -489,8 +564,12 @@ class Solver {
         const real ce = eos_.sound_speed_m_s(rho, e_[e]);
         const real cq = std::sqrt(ce * ce + 4.0 / 3.0 * G_ / rho);
         const real q = trD < 0 ? rho * l * (C0 * l * trD * trD + C1 * cq * (-trD)) : 0.0;
+        // trapezoidal in q like the stress (the q of t^n acted over the first half of the step):
+        // booking only the new q created energy at the onset of a shock (5 % of a Taylor bar's
+        // kinetic energy in 13 steps, found by the energy-balance check)
+        const real q_old = q_[e];
         q_[e] = q;
-        Eint += 0.5 * ((s_rot + s).cwiseProduct(de)).sum() * V - q * dVol;
+        Eint += 0.5 * ((s_rot + s).cwiseProduct(de)).sum() * V - 0.5 * (q_old + q) * dVol;
         const real p_old = p_[e];
         const real p_pred = eos_.pressure_Pa(rho, (Eint - p_old * dVol) / me_[e]);
         Eint -= 0.5 * (p_old + p_pred) * dVol;
@@ -537,11 +616,23 @@ class Solver {
         }
         for (int k = 0; k < 3; ++k) qh[3 * a + k] = qa[k];
       }
+      // kinetic energy of the hourglass modes (measured whatever the control, also with none):
+      // the element's share of the nodal masses, m_e / 8, times |q_a|^2 / |gamma_a|^2 / 2
+      {
+        real t = 0;
+        for (int a = 0; a < 4; ++a) {
+          real gg = 0;
+          for (int I = 0; I < 8; ++I) gg += gam[a][I] * gam[a][I];
+          if (gg > 0) t += (qh[3 * a] * qh[3 * a] + qh[3 * a + 1] * qh[3 * a + 1] + qh[3 * a + 2] * qh[3 * a + 2]) / gg;
+        }
+        hgk += me_[e] / 16.0 * t;
+      }
       real* hist = HS > 0 ? &hist_[static_cast<std::size_t>(HS) * e] : nullptr;
       real Qold[12] = {};
       if constexpr (HS == 12)
         for (int k = 0; k < 12; ++k) Qold[k] = hist[k];
-      hg_.force(qh, Qh, hist, rho, c, V, rho * c2 * V * bb, dt);
+      const real khg = rho * c2 * V * bb;
+      hg_.force(qh, Qh, hist, rho, c, V, khg, dt);
       real P = 0;
       for (int a = 0; a < 4; ++a) {
         const vec3 Qa(Qh[3 * a], Qh[3 * a + 1], Qh[3 * a + 2]);
@@ -554,9 +645,41 @@ class Solver {
       hge_[e] += P * dt;
       hg += hge_[e];
       ie += Eint;
-      // transit time with the bulk-viscosity correction
-      const real Qb = trD < 0 ? C1 * c + C0 * l * (-trD) : 0.0;
-      const real dte = l / (Qb + std::sqrt(Qb * Qb + c2));
+      real dte;
+      if (opt_.bound == step_bound::element_eigenvalue) {
+        // highest-frequency bound of the element (header comment): G = sum b b^T, b = dV / V
+        mat3 Gm = mat3::Zero();
+        for (int I = 0; I < 8; ++I) Gm.noalias() += dV[I] * dV[I].transpose();
+        Gm *= iV * iV;
+        const real trG = Gm.trace();  // = bb
+        const mat3 devG = Gm - (trG / 3.0) * mat3::Identity();
+        const real lmaxG = trG / 3.0 + std::sqrt(2.0 / 3.0 * devG.squaredNorm());
+        const real lam = std::max<real>(0.0, ce * ce * rho - 2.0 / 3.0 * G_);
+        real w2 = 8.0 / rho * (lam * trG + 2.0 * G_ * lmaxG);
+        real damp = trD < 0 ? 8.0 / rho * (rho * l * (C0 * l * (-trD) + C1 * c)) * trG : 0.0;  // 2 xi w
+        if constexpr (requires(const Hourglass& h) { h.stiffness_N_m(real(1)); } || requires(const Hourglass& h) { h.damping_N_s_m(real(1), real(1), real(1)); }) {
+          real lmaxH = 0;  // Gershgorin bound of the Gram matrix of the hourglass vectors
+          for (int a = 0; a < 4; ++a) {
+            real row = 0;
+            for (int b2 = 0; b2 < 4; ++b2) {
+              real g = 0;
+              for (int I = 0; I < 8; ++I) g += gam[a][I] * gam[b2][I];
+              row += std::abs(g);
+            }
+            lmaxH = std::max(lmaxH, row);
+          }
+          if constexpr (requires(const Hourglass& h) { h.stiffness_N_m(real(1)); }) w2 += 8.0 * hg_.stiffness_N_m(khg) * lmaxH / (rho * V);
+          if constexpr (requires(const Hourglass& h) { h.damping_N_s_m(real(1), real(1), real(1)); })
+            damp += 8.0 * hg_.damping_N_s_m(rho, c, V) * lmaxH / (rho * V);
+        }
+        const real w = std::sqrt(w2), xi = 0.5 * damp / w;
+        dte = 2.0 / (w * (xi + std::sqrt(1.0 + xi * xi)));
+      } else {
+        // LS-DYNA: transit time over V / largest face area with the bulk-viscosity correction
+        const real Qb = trD < 0 ? C1 * c + C0 * l * (-trD) : 0.0;
+        dte = l / (Qb + std::sqrt(Qb * Qb + c2));
+      }
+      dte_[e] = dte;
       dt_min = std::min(dt_min, dte);
     }
     if (bad < ne_) {
@@ -565,9 +688,15 @@ class Solver {
       volume_gradient(xe, dV, bad_det);
       throw instability_error(steps_, t_, "element " + std::to_string(bad), "Jacobian determinant (centre)", bad_det, "> 0");
     }
-    if (any_failed) erode_failed();
+    if (any_failed) {
+      // the eroded elements' energies leave the live sums and are booked as eroded
+      const auto [ie_gone, hg_gone] = erode_failed();
+      ie -= ie_gone;
+      hg -= hg_gone;
+    }
     ie_ = ie;
     hge_total_ = hg;
+    hgk_ = hgk;
     // the element whose transit limit is smallest, for messages (cheap: only when asked below)
     dt_limit_ = dt_min;
     real sphere_ke = 0;
@@ -586,9 +715,12 @@ class Solver {
     }
     contact_and_boundaries(dt);
     index_t badnode = nn_;
-#pragma omp parallel for reduction(min : badnode) if (nn_ > 4096)
+    real wf = 0;
+#pragma omp parallel for reduction(min : badnode) reduction(+ : wf) if (nn_ > 4096)
     for (index_t i = 0; i < nn_; ++i) {
       vec3 f = ext_[i];
+      fext_used_[i] = ext_[i];
+      wf += ext_[i].dot(v_[i]);
       for (index_t k = node_ptr_[i]; k < node_ptr_[i + 1]; ++k) {
         const index_t r = node_ref_[k];
         if (alive_[r / 8]) f += fe_[r];
@@ -598,7 +730,12 @@ class Solver {
       a_[i] = a;
     }
     // extra forces gathered serially (boundary and contact lists are short)
-    for (const auto& [i, fx] : extra_) a_[i] += fx / mass_[i];
+    for (const auto& [i, fx] : extra_) {
+      a_[i] += fx / mass_[i];
+      wf += fx.dot(v_[i]);
+    }
+    // second half of the trapezoidal work over the step just taken (forces of t^n+1, v^n+1/2)
+    w_in_ += 0.5 * dt * wf;
     if (badnode < nn_)
       throw instability_error(steps_, t_, "node " + std::to_string(badnode), "acceleration", a_[badnode].norm(), "finite");
     if (!spheres_.empty()) dt_min = std::min(dt_limit_, contact_dt_limit_);
@@ -617,7 +754,8 @@ class Solver {
     }
   }
 
-  void erode_failed() {
+  std::pair<real, real> erode_failed() {
+    real ie_gone = 0, hg_gone = 0;
     for (index_t e = 0; e < ne_; ++e) {
       if (!failed_[e] || !alive_[e]) continue;
       alive_[e] = 0;
@@ -626,6 +764,9 @@ class Solver {
       eroded_.volume_m3 += V0_[e];
       eroded_.mass_kg += me_[e];
       eroded_.internal_energy_J += Eint_[e];
+      eroded_hg_ += hge_[e];
+      ie_gone += Eint_[e];
+      hg_gone += hge_[e];
       for (index_t id : conn(e)) {
         eroded_.kinetic_energy_J += 0.5 * (me_[e] / 8.0) * v_[id].squaredNorm();
         --live_count_[id];
@@ -633,6 +774,33 @@ class Solver {
       s_[e].setZero();
       p_[e] = q_[e] = 0;
       surface_dirty_ = true;
+    }
+    return {ie_gone, hg_gone};
+  }
+
+  /// The energy-balance check (header comment), at t^n with the energies of t^n.
+  void check_energy_balance() {
+    const real held = ke_ + ie_sync_ + hg_sync_ + eroded_.internal_energy_J + eroded_hg_ + nrb_work_ + wall_loss_;
+    const real b = held - w_in_;
+    if (!eb_started_) {
+      eb_started_ = true;
+      eb_b0_ = b;
+    }
+    eb_err_ = b - eb_b0_;
+    eb_w_ = w_in_;
+    // scale: the largest energy put in or held so far (the spheres' kinetic energy counts: it is
+    // what contact can put in), never the round-off of a body still at rest
+    real sphere_ke = 0;
+    for (const auto& sp : spheres_) sphere_ke += 0.5 * sp.mass_kg * sp.velocity_m_s.squaredNorm();
+    eb_scale_ = std::max({eb_scale_, eb_b0_ + w_in_, held + sphere_ke});
+    if (!std::isfinite(b) || (eb_scale_ > 0 && eb_err_ > opt_.energy_balance_limit * eb_scale_)) {
+      index_t fast = 0;
+      for (index_t i = 1; i < nn_; ++i)
+        if (v_[i].squaredNorm() > v_[fast].squaredNorm()) fast = i;
+      throw instability_error(steps_, t_, "mesh (fastest node " + std::to_string(fast) + ")", "energy balance",
+                              eb_scale_ > 0 ? eb_err_ / eb_scale_ : eb_err_,
+                              awj::detail::to_text(opt_.energy_balance_limit) + " of the largest energy put in or held, " +
+                                  awj::detail::to_text(eb_scale_) + " J");
     }
   }
 
@@ -744,11 +912,11 @@ class Solver {
   solver_options opt_;
   hex_mesh mesh_;
   index_t nn_ = 0, ne_ = 0;
-  std::vector<vec3> x_, X0_, v_, a_, ext_, pv_;
+  std::vector<vec3> x_, X0_, v_, a_, ext_, pv_, fext_used_;
   std::vector<real> mass_;
   std::vector<unsigned char> mask_, pmask_;
   std::vector<int> live_count_;
-  std::vector<real> V0_, V_, me_, rho_, e_, Eint_, p_, q_, dmg_v_, hge_;
+  std::vector<real> V0_, V_, me_, rho_, e_, Eint_, p_, q_, dmg_v_, hge_, dte_;
   std::vector<mat3> s_;
   std::vector<unsigned char> alive_, failed_;
   std::vector<state_type> st_;
@@ -770,6 +938,10 @@ class Solver {
   real t_ = 0, dt_prev_ = 0, dt_limit_ = 0, contact_dt_limit_ = std::numeric_limits<real>::infinity();
   index_t steps_ = 0, dt_element_ = 0;
   real ke_ = 0, ie_ = 0, hge_total_ = 0, ie_sync_ = 0, hg_sync_ = 0, nrb_work_ = 0, peak_energy_ = 0, peak_ie_ = 0;
+  // energy balance: work put in, eroded hourglass energy, wall losses, B(0), created energy, scale
+  real w_in_ = 0, eroded_hg_ = 0, wall_loss_ = 0, eb_b0_ = 0, eb_err_ = 0, eb_scale_ = 0, eb_w_ = 0;
+  bool eb_started_ = false;
+  real hgk_ = 0;
 
   // ---- checkpoint (issue 11; docs/reliability.md) ------------------------------------------
   // The state: nodal kinematics, prescribed velocities and constraints, element stresses,
@@ -798,6 +970,9 @@ class Solver {
     const std::array<real, 12> sc{t_, dt_prev_, dt_limit_, contact_dt_limit_, ke_, ie_, hge_total_, ie_sync_, hg_sync_, nrb_work_, peak_energy_, peak_ie_};
     w.value<std::array<real, 12>>(p + ".scalars", sc);
     w.value<std::array<index_t, 2>>(p + ".counters", std::array<index_t, 2>{steps_, dt_element_});
+    w.vector(p + ".fext_used_", fext_used_);
+    w.value<std::array<real, 8>>(p + ".energy_balance",
+                                 std::array<real, 8>{w_in_, eroded_hg_, wall_loss_, eb_b0_, eb_err_, eb_scale_, eb_started_ ? 1.0 : 0.0, eb_w_});
   }
   /// Restores a state written by save() into a solver built on the same mesh with the same set-up;
   /// every array is read and its length checked before any member changes.
@@ -857,6 +1032,8 @@ class Solver {
     const auto flags = r.template value<std::uint8_t>(p + ".flags");
     const auto scal = r.template value<std::array<real, 12>>(p + ".scalars");
     const auto cnt = r.template value<std::array<index_t, 2>>(p + ".counters");
+    decltype(fext_used_) fu; get("fext_used_", fu, N);
+    const auto eb = r.template value<std::array<real, 8>>(p + ".energy_balance");
     if (!std::isfinite(scal[0]) || cnt[0] < 0) throw io_error(r.origin(), "FEM checkpoint: time or step out of range");
     x_ = std::move(x); v_ = std::move(v); a_ = std::move(a); ext_ = std::move(ext); pv_ = std::move(pv); mass_ = std::move(mass);
     mask_ = std::move(mask); pmask_ = std::move(pmask); live_count_ = std::move(live); V_ = std::move(V); me_ = std::move(me);
@@ -872,6 +1049,10 @@ class Solver {
     hge_total_ = scal[6]; ie_sync_ = scal[7]; hg_sync_ = scal[8]; nrb_work_ = scal[9]; peak_energy_ = scal[10]; peak_ie_ = scal[11];
     steps_ = cnt[0];
     dt_element_ = cnt[1];
+    fext_used_ = std::move(fu);
+    w_in_ = eb[0]; eroded_hg_ = eb[1]; wall_loss_ = eb[2]; eb_b0_ = eb[3]; eb_err_ = eb[4]; eb_scale_ = eb[5];
+    eb_started_ = eb[6] != 0;
+    eb_w_ = eb[7];
   }
 };
 
