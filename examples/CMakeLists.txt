@@ -35,6 +35,27 @@ if(AWJ_BUILD_TESTS)
     set_tests_properties("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
                          PROPERTIES LABELS example TIMEOUT 300)
   endif()
+  # The same for the FEM examples, on coarse meshes (a fraction of a second each): taylor_bar
+  # stopped at step 250 of 390 (summary.json); grain_impact at 600 m/s, normal and at 30 degrees,
+  # stopped at step 900 of about 1270, inside the second case, after element erosion began in
+  # the first (impacts.csv with the first case's row carried in the checkpoint, both craters).
+  if(TARGET taylor_bar)
+    add_test(NAME "example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:taylor_bar> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/taylor_restart
+                     -DSTOP=250 -DEVERY=100 -DFILES=summary.json "-DARGS=--quiet --n-r 3 --n-o 2 --nz 20"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
+    set_tests_properties("example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
+                         PROPERTIES LABELS example TIMEOUT 300)
+  endif()
+  if(TARGET grain_impact)
+    add_test(NAME "example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:grain_impact> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/grain_impact_restart
+                     -DSTOP=900 -DEVERY=300 -DFILES=impacts.csv,crater_600_0.vtp,crater_600_30.vtp
+                     "-DARGS=--n 10 --nz 5 --hourglass-limit 1 --speeds 600 --angles-deg 0,30 --no-plots"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
+    set_tests_properties("example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
+                         PROPERTIES LABELS example TIMEOUT 300)
+  endif()
   add_test(NAME "example: jet_speed rejects a negative pressure by name" COMMAND jet_speed --pressure-MPa -5)
   set_tests_properties("example: jet_speed rejects a negative pressure by name"
                        PROPERTIES LABELS example PASS_REGULAR_EXPRESSION "invalid --pressure-MPa = -5")

@@ -7,14 +7,22 @@
 // writes out/grain_impact/impacts.csv (crater depth, crater and removed volume, the energy-balance
 // estimate m v^2 / (2 H), rebound), impacts.png (scripts/plot_grain_impact.py) and one
 // crater_<speed>_<angle>.vtp surface per case; progress of each case on stderr.
+//   grain_impact --checkpoint-every 500 ...   checkpoints OUT/checkpoint-<step>.ckpt (steps counted
+//                                             over all cases; newest two kept)
+//   grain_impact --restart OUT/checkpoint-... continue (same options): the case in progress, the
+//                                             rows of the cases done; SIGINT/SIGTERM or
+//                                             --stop-after-steps N write a final checkpoint and the rows so far
 #include <awj/awj.hpp>
 #include <awj/fem.hpp>
 #include <awj/fem/crater.hpp>
+#include <awj/io/checkpoint_outputs.hpp>
+#include <awj/io/interrupt.hpp>
 #include <awj/io/plot.hpp>
 #include <awj/io/progress.hpp>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 
 int main(int argc, char** argv) try {
@@ -32,6 +40,10 @@ int main(int argc, char** argv) try {
   const real hg_limit = args.number("--hourglass-limit", 0.1, "hourglass / internal energy that stops a case", 0.01, 10.0);
   const real penalty = args.number("--penalty-scale", 1.0, "contact penalty factor (k = factor K sqrt(A_node))", 0.01, 100.0);
   const std::string out = args.text("--out", "out/grain_impact", "output folder");
+  const long long ckpt_every = args.integer("--checkpoint-every", 0, "steps (over all cases) between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
+  const std::string restart = args.text("--restart", "", "checkpoint file to continue from (same options)");
+  const long long stop_after = args.integer("--stop-after-steps", 0, "stop after this step (over all cases) with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  const bool plots = !args.flag("--no-plots", "do not run scripts/plot_grain_impact.py");
   if (args.finish()) return 0;
   auto parse = [](const std::string& s, const char* name) {
     std::vector<real> v;
@@ -70,10 +82,28 @@ int main(int argc, char** argv) try {
                        "max_force_N", "contact_us", "smallest_element_um", "pile_up_um3", "grain_energy_lost_J",
                        "internal_energy_J", "block_kinetic_J", "boundary_absorbed_J", "hourglass_J", "eroded_kinetic_J",
                        "internal_per_crater_volume_GPa", "status"});
-  for (real v : speeds)
-    for (real a_deg : angles) {
-      require_in_range("--speeds value", v, 1.0, 2000.0);
-      require_in_range("--angles-deg value", a_deg, 0.0, 80.0);
+  for (real v : speeds) require_in_range("--speeds value", v, 1.0, 2000.0);
+  for (real a_deg : angles) require_in_range("--angles-deg value", a_deg, 0.0, 80.0);
+  // Checkpoint / restart (docs/reliability.md): the case in progress (its index and the FEM
+  // state), the steps of the cases before it and the rows of the cases done; the crater surfaces
+  // of the cases done are on disk already.
+  std::size_t first_case = 0;
+  long long steps_before = 0;  // steps of the cases before the current one
+  std::unique_ptr<io::checkpoint_reader> resume;
+  if (!restart.empty()) {
+    resume = std::make_unique<io::checkpoint_reader>(restart);
+    if (resume->text("example.kind") != "grain_impact") throw io_error(resume->origin(), "checkpoint is not of a grain_impact run");
+    auto t = io::csv_from_text(resume->text("example.impacts"), resume->origin());
+    const auto k = resume->value<std::uint64_t>("example.case");
+    const auto before = resume->value<std::int64_t>("example.steps_before");
+    if (k >= speeds.size() * angles.size() || before < 0) throw io_error(resume->origin(), "checkpoint case or step out of range for these --speeds and --angles-deg");
+    table = std::move(t), first_case = k, steps_before = before;
+  }
+  io::checkpoint_rotation rotation(out);
+  io::catch_interrupts();
+  for (std::size_t kcase = first_case; kcase < speeds.size() * angles.size(); ++kcase) {
+    {
+      const real v = speeds[kcase / angles.size()], a_deg = angles[kcase % angles.size()];
       const grading g_c{4.0, grading::end::centre}, g_z{4.0, grading::end::max};
       auto mesh = box_mesh(vec3(-0.5 * block, -0.5 * block, -0.5 * block), vec3(block, block, 0.5 * block), {n, n, nz},
                            {g_c, g_c, g_z});
@@ -95,6 +125,10 @@ int main(int argc, char** argv) try {
       grain.position_m = vec3(0, 0, R + 0.5e-6) - grain.velocity_m_s.normalized() * 0.0;
       s.add_sphere(grain);
       const real t_max = 4.0 * d / (v * std::cos(a)) + 0.3e-6;
+      if (resume) {  // the case in progress when the checkpoint was written
+        s.load(*resume, "fem");
+        resume.reset();
+      }
       std::string status = "ok";
       io::progress prog(t_max);
       const std::string label = "v = " + io::csv_table::format(v) + " m/s, " + io::csv_table::format(a_deg) + " deg";
@@ -103,6 +137,22 @@ int main(int argc, char** argv) try {
           const real dt = s.step();
           prog.update(s.time_s(), s.steps(), dt, label);
           if (!s.impacts().empty() && !s.impacts()[0].active && s.time_s() > s.impacts()[0].end_s + 0.05e-6) break;
+          const long long global = steps_before + s.steps();
+          const bool stop = io::interrupt_requested() != 0 || (stop_after > 0 && global >= stop_after);
+          if (stop || (ckpt_every > 0 && global % ckpt_every == 0)) {
+            io::checkpoint_writer w;
+            w.text("example.kind", "grain_impact");
+            w.value<std::uint64_t>("example.case", kcase);
+            w.value<std::int64_t>("example.steps_before", steps_before);
+            w.text("example.impacts", table.str());
+            s.save(w, "fem");
+            const auto file = rotation.write(w, global);
+            if (stop) {  // the rows of the cases done, whole; the case in progress is in the checkpoint
+              table.save(out + "/impacts.csv");
+              std::printf("grain_impact: stopped at step %lld; continue with --restart %s\n", global, file.string().c_str());
+              return 0;
+            }
+          }
         }
       } catch (const instability_error& e) {
         // reported, not hidden: the row keeps the state reached and says why the case stopped
@@ -140,10 +190,12 @@ int main(int argc, char** argv) try {
       for (std::size_t k = 0; k < tris.size(); ++k) vm[k] = s.von_mises_Pa(owner[k]);
       io::vtk_surface(s.positions(), tris).cell_scalar("von_mises_Pa", vm)
           .save(out + "/crater_" + std::to_string(static_cast<int>(v)) + "_" + std::to_string(static_cast<int>(a_deg)) + ".vtp");
+      steps_before += s.steps();
     }
+  }
   table.save(out + "/impacts.csv");
   std::printf("-> %s/impacts.csv\n", out.c_str());
-  io::run_plot_script("scripts/plot_grain_impact.py", out);  // impacts.png beside impacts.csv
+  if (plots) io::run_plot_script("scripts/plot_grain_impact.py", out);  // impacts.png beside impacts.csv
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "%s\n", e.what());

@@ -1,16 +1,25 @@
-# CTest: nozzle_mixing --quick run whole, and in two halves (stopped with a final checkpoint,
-# then restarted from it in a new process): the halves must write the same outputs.
-# Compared: summary.json without its wall_clock_s line (wall-clock time, the only field that
-# is not a result), axial_profile.csv, trajectories.csv, wear_history.csv, grains.pvd, the last
-# VTK frame and the wear map, byte for byte.
-# -DEXE=<nozzle_mixing> -DOUT=<folder> -DSTOP=<step of the stop> -DARGS=<common arguments>
+# CTest: an example run whole, and in two halves (stopped with a final checkpoint, then
+# restarted from it in a new process): the halves must write the same outputs, byte for byte.
+# -DEXE=<example> -DOUT=<folder> -DSTOP=<step of the stop> -DARGS=<common arguments>
+# -DFILES=<outputs compared, comma-separated> (default: those of nozzle_mixing --quick: summary.json
+#   without its wall_clock_s line (wall-clock time, the only field that is not a result),
+#   axial_profile.csv, trajectories.csv, wear_history.csv, grains.pvd, the last VTK frames and the
+#   wear map); -DEVERY=<steps between checkpoints> (default 2000)
 separate_arguments(_args UNIX_COMMAND "${ARGS}")
+if(DEFINED FILES)
+  string(REPLACE "," ";" FILES "${FILES}")
+else()
+  set(FILES summary.json axial_profile.csv trajectories.csv wear_history.csv grains.pvd wall_wear.vtp wear_regions.csv grains_0003.vtu grains_0004.vtu)
+endif()
+if(NOT DEFINED EVERY)
+  set(EVERY 2000)
+endif()
 file(REMOVE_RECURSE ${OUT}/whole ${OUT}/halves)
 execute_process(COMMAND ${EXE} ${_args} --out ${OUT}/whole RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "whole run failed (${rc})")
 endif()
-execute_process(COMMAND ${EXE} ${_args} --out ${OUT}/halves --checkpoint-every 2000 --stop-after-steps ${STOP}
+execute_process(COMMAND ${EXE} ${_args} --out ${OUT}/halves --checkpoint-every ${EVERY} --stop-after-steps ${STOP}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE first)
 if(NOT rc EQUAL 0 OR NOT first MATCHES "stopped at step ${STOP}")
   message(FATAL_ERROR "first half did not stop at step ${STOP} (${rc}): ${first}")
@@ -31,12 +40,18 @@ list(LENGTH _ckpts _nk)
 if(_nk GREATER 2)
   message(FATAL_ERROR "more than two checkpoints kept: ${_ckpts}")
 endif()
-foreach(_f summary.json axial_profile.csv trajectories.csv wear_history.csv grains.pvd wall_wear.vtp wear_regions.csv grains_0003.vtu grains_0004.vtu)
-  file(READ ${OUT}/whole/${_f} _a)
-  file(READ ${OUT}/halves/${_f} _b)
+foreach(_f ${FILES})
+  if(NOT EXISTS ${OUT}/whole/${_f} OR NOT EXISTS ${OUT}/halves/${_f})
+    message(FATAL_ERROR "${_f} missing from the whole run or the restarted halves")
+  endif()
   if(_f STREQUAL "summary.json")
+    file(READ ${OUT}/whole/${_f} _a)
+    file(READ ${OUT}/halves/${_f} _b)
     string(REGEX REPLACE "\"wall_clock_s\": [^,\n]*" "" _a "${_a}")
     string(REGEX REPLACE "\"wall_clock_s\": [^,\n]*" "" _b "${_b}")
+  else()  # every byte (a hash: file(READ) would stop at a NUL of a binary file)
+    file(SHA256 ${OUT}/whole/${_f} _a)
+    file(SHA256 ${OUT}/halves/${_f} _b)
   endif()
   if(NOT _a STREQUAL _b)
     message(FATAL_ERROR "${_f} differs between the whole run and the restarted halves")

@@ -5,9 +5,13 @@
 //     --E-GPa 200 --nu 0.29 --jc-A-MPa 792 --jc-B-MPa 510 --jc-n 0.26 --jc-C 0.014 --jc-m 1.03
 //     --melt-K 1793 --out out/taylor_bar
 // writes out/taylor_bar/summary.json (final_length_ratio, foot_diameter_mm, the mesh and run).
+//   taylor_bar --checkpoint-every 500 ...     checkpoints OUT/checkpoint-<step>.ckpt (newest two kept)
+//   taylor_bar --restart OUT/checkpoint-...   continue a run (same options); SIGINT/SIGTERM or
+//                                             --stop-after-steps N write a final checkpoint and no summary
 #include <awj/awj.hpp>
 #include <awj/fem.hpp>
 #include <awj/fem/taylor_bar.hpp>
+#include <awj/io/interrupt.hpp>
 #include <cstdio>
 #include <exception>
 
@@ -33,11 +37,21 @@ int main(int argc, char** argv) try {
   c.nz = args.integer("--nz", 60, "axial elements", 2, 2000);
   const std::string out = args.text("--out", "out/taylor_bar", "output folder");
   c.progress = !args.flag("--quiet", "no progress line on stderr");
+  c.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
+  c.restart = args.text("--restart", "", "checkpoint file to continue from (same options)");
+  c.stop_after_steps = args.integer("--stop-after-steps", 0, "stop after this step with a final checkpoint (0: run to the end)", 0, 1LL << 40);
   if (args.finish()) return 0;
+  c.checkpoint_dir = out;  // also the final checkpoint of an interrupted run
+  io::catch_interrupts();
   fem::JohnsonCook1983 check(c.jc);  // validates the material before the run
   (void)check;
 
   const auto r = fem::run_taylor_bar(c);
+  if (r.stopped) {  // the summary describes a finished run: none here
+    std::printf("taylor_bar: stopped at step %lld; continue with --restart %s\n", static_cast<long long>(r.steps),
+                r.last_checkpoint.string().c_str());
+    return 0;
+  }
   io::json_object j;
   j.set("final_length_ratio", r.final_length_ratio).set("foot_diameter_mm", units::to_mm(r.foot_diameter_m));
   j.set("length_mm", units::to_mm(c.length_m)).set("diameter_mm", units::to_mm(c.diameter_m)).set("speed_m_s", c.speed_m_s);

@@ -996,6 +996,11 @@ class Solver {
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
       for (index_t i = 0; i < n; ++i)
         if (kd2[i] == static_cast<std::uint8_t>(kind::fluid)) { p[i] = eos_.pressure(rho[i]); c[i] = eos_.sound_speed(rho[i]); }
+      // index the search on the end-of-step positions, as the symplectic step leaves it (it was
+      // built at the half step): point queries between steps (search(), interpolate_velocity)
+      // then see the current particles, and a restart, which rebuilds it on the restored
+      // positions, continues with the same search (docs/reliability.md)
+      build_search();
     }
     t_ += dt;
     ++step_;

@@ -72,8 +72,9 @@ bool same_state(const dem::Solver<L, R>& a, const dem::Solver<L, R>& b) {
 // ---- SPH: a 3D water jet at the real sound speed (Tait, c0 = 1480 m/s) from an inlet into an
 // outflow box: inlet phases, emission and removal counters, ids ----
 using Water = sph::Solver<3, sph::WendlandC2<3>, sph::Tait, sph::MolteniColagrossi2009>;
-inline Water sph_jet(real dx = 0.1e-3) {
+inline Water sph_jet(real dx = 0.1e-3, sph::integrator integ = sph::integrator::symplectic) {
   sph::Settings<3> s;
+  s.time_integrator = integ;
   s.dx_m = dx;
   s.h_m = 1.3 * s.dx_m;
   s.alpha = 0.02;

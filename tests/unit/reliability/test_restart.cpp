@@ -54,6 +54,46 @@ TEST_CASE("reliability: an SPH jet restarted from a checkpoint is bit-identical 
   check_restart<Water>([] { return sph_jet(); }, steps, 150, 150);
 }
 
+TEST_CASE("reliability: an SPH jet with the predictor-corrector restarted from a checkpoint is bit-identical") {
+  // Monaghan's predictor-corrector: the saved fields (x0, v0, rho0) and the rates of the last
+  // evaluation travel in the particle store. Beyond the state, point queries between steps must
+  // agree too: the step leaves its search indexed on the end-of-step positions, which is what a
+  // restart rebuilds (interpolate_velocity reads the search).
+  auto steps = [](Water& w, int n) {
+    for (int k = 0; k < n; ++k) w.step();
+  };
+  auto make = [] { return sph_jet(0.1e-3, sph::integrator::predictor_corrector); };
+  Water probe = make();
+  steps(probe, 300);
+  REQUIRE(probe.removed_count() > 0);
+  check_restart<Water>(make, steps, 150, 150);
+  Water a = make();
+  steps(a, 100);
+  io::checkpoint_writer w;
+  a.save(w, "x");
+  const auto bytes = w.serialise();
+  Water b = make();
+  const io::checkpoint_reader r(bytes, "memory");
+  b.load(r, "x");
+  // points near particles spread through the store, a third of a spacing off them
+  auto same_queries = [](const Water& x, const Water& y) {
+    bool same = true, any_fluid = false;
+    for (std::size_t k = 0; k < x.size(); k += x.size() / 7 + 1) {
+      const vec3 q = x.positions()[k] + vec3(0.03e-3, -0.02e-3, 0.01e-3);
+      const vec3 vx = x.interpolate_velocity(q), vy = y.interpolate_velocity(q);
+      same = same && vx == vy;
+      any_fluid = any_fluid || vx.norm() > 1;
+    }
+    CHECK(any_fluid);  // the queries see the jet (100 m/s), not empty space
+    return same;
+  };
+  CHECK(same_queries(a, b));
+  steps(a, 1);
+  steps(b, 1);
+  CHECK(same_state(a, b));
+  CHECK(same_queries(a, b));
+}
+
 TEST_CASE("reliability: an eroding FEM bar restarted from a checkpoint is bit-identical to the uninterrupted run") {
   auto steps = [](Bar& s, int n) {
     for (int k = 0; k < n; ++k) s.step();

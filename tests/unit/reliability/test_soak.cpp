@@ -107,5 +107,41 @@ TEST_CASE("reliability: soak - the coupled nozzle case and an SPH jet over thous
     }
     CHECK(run->sph().removed_count() > 0);
   }
+  // Metal: the eroding C45 bar (Johnson-Cook plasticity and damage, Mie-Gruneisen, erosion) over
+  // 3000 steps, restarted every 500 steps from a file into a new scene. This part of the system
+  // is closed (a free bar: no walls, no boundaries, no external force), so its energy budget is
+  // tallied: initial kinetic = kinetic + internal (plastic work and bulk-viscosity heat included)
+  // + hourglass + internal energy carried off by eroded elements. (Eroded nodes keep their mass
+  // and speed, so their kinetic energy stays in the kinetic term.)
+  {
+    auto make = [] { return std::make_unique<Bar>(fem_bar()); };
+    auto ref = make();
+    auto run = make();
+    const real E0 = [&] {
+      real e = 0;
+      for (index_t i = 0; i < run->node_count(); ++i) e += 0.5 * run->nodal_masses()[i] * run->velocities()[i].squaredNorm();
+      return e;
+    }();
+    real worst = 0;
+    for (int leg = 1; leg <= 6; ++leg) {
+      while (run->steps() < leg * 500) run->step();
+      while (ref->steps() < run->steps()) ref->step();
+      io::checkpoint_writer w;
+      run->save(w, "fem");
+      w.save(dir / "metal.ckpt");
+      auto next = make();
+      next->load(io::checkpoint_reader(dir / "metal.ckpt"), "fem");
+      const Bar& b = *next;
+      const real E = b.kinetic_energy_J() + b.internal_energy_J() + b.hourglass_energy_J() + b.eroded().internal_energy_J;
+      worst = std::max(worst, std::abs(E - E0) / E0);
+      MESSAGE("leg " << leg << ": kinetic " << b.kinetic_energy_J() << " internal " << b.internal_energy_J() << " hourglass "
+                     << b.hourglass_energy_J() << " eroded internal " << b.eroded().internal_energy_J << " (" << b.eroded().elements
+                     << " elements) sum " << E << " of " << E0 << " J");
+      CHECK(same_state(b, *ref));
+      run = std::move(next);
+    }
+    CHECK(run->eroded().elements > 0);
+    CHECK(worst < 2e-2);
+  }
   fs::remove_all(dir);
 }
