@@ -3,7 +3,10 @@
 #                              (doctest_discover_tests), named "<area>: ..." so `ctest -R <area>`
 #                              selects an area. A TEST_SUITE name becomes a CTest label: cases in
 #                              TEST_SUITE("validation") carry the label `validation`, long ones
-#                              also "slow" (excluded from the sanitizer run).
+#                              also "slow" (excluded from the sanitizer run). A file whose
+#                              tests are all slow says so on a line "// awj-test: slow-only";
+#                              with AWJ_BUILD_SLOW_ONLY_TESTS=OFF (the sanitizer preset) it is not
+#                              even compiled (its tests would be skipped there anyway).
 #  compile_fail/*.cpp       -> must NOT compile; the test passes when the build fails with the
 #                              message given on the file's "// expect:" line.
 #  link/                    -> every public header included from two translation units, linked.
@@ -14,6 +17,7 @@ include(${doctest_DIR}/doctest.cmake)
 add_library(awj_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(awj_doctest_main PUBLIC awj_project_options doctest::doctest)
 
+option(AWJ_BUILD_SLOW_ONLY_TESTS "Compile the test files marked '// awj-test: slow-only'" ON)
 file(GLOB _awj_areas LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 foreach(_dir ${_awj_areas})
   if(NOT IS_DIRECTORY ${_dir})
@@ -21,6 +25,14 @@ foreach(_dir ${_awj_areas})
   endif()
   get_filename_component(_area ${_dir} NAME)
   file(GLOB _srcs CONFIGURE_DEPENDS ${_dir}/*.cpp)
+  if(NOT AWJ_BUILD_SLOW_ONLY_TESTS)
+    foreach(_src ${_srcs})
+      file(STRINGS ${_src} _slow_only REGEX "^// awj-test: slow-only" LIMIT_COUNT 1)
+      if(_slow_only)
+        list(REMOVE_ITEM _srcs ${_src})
+      endif()
+    endforeach()
+  endif()
   if(NOT _srcs)
     continue()
   endif()

@@ -1,6 +1,7 @@
 // Soak: long runs chopped by restarts through checkpoint files, each restart into a freshly
 // built scene; at every restart the bookkeeping is checked and the state compared with an
 // uninterrupted run of the same length.
+// awj-test: slow-only (every test here is in the "slow" suite: not compiled in the sanitizer build)
 #include <doctest/doctest.h>
 
 #include <filesystem>
