@@ -40,6 +40,10 @@ endif()
 # What the project's own programs link: awj, plus OpenMP when asked for and found.
 add_library(awj_project_options INTERFACE)
 target_compile_options(awj_project_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# sqrt without errno: the SPH pair loops vectorise only then (include/awj/sph/solver.hpp, top;
+# docs/performance.md, "Compiler flags for downstream builds"). awj reads errno only after
+# strtod/strtol (io/cli.hpp), which the flag does not touch.
+target_compile_options(awj_project_options INTERFACE -fno-math-errno)
 if(AWJ_OPENMP AND OpenMP_CXX_FOUND)
   target_link_libraries(awj_project_options INTERFACE awj_openmp)
 else()

@@ -497,6 +497,63 @@ class CellList {
     for (index_t blk = 0; blk < nblk; ++blk) fill_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
 #endif
   }
+  /// Half lists in the cell order: each pair closer than radius once, in the list of the point
+  /// that comes first in cell_order() (j in i's list only when j comes later). The cell order
+  /// runs slowest across the last axis, so the two points of a pair lie in the same layer of
+  /// cells across it or in neighbouring ones (layer_starts): a caller can give each layer to one
+  /// task, even layers then odd ones, and scatter to both points without races. List order:
+  /// cell order of the neighbours (deterministic, identical for any thread count). Half the
+  /// distance tests and half the memory of neighbour_lists.
+  template <csr_index Index>
+  void half_neighbour_lists(real radius, BasicCSR<Index>& out) const {
+    const real r2max = check_radius(radius);
+    check_index_width<Index>();
+    const index_t n = size();
+    out.offsets.resize(static_cast<std::size_t>(n) + 1);
+    out.offsets[0] = 0;
+    if (!simd_enabled()) return half_lists_generic(r2max, out);
+#if AWJ_NEIGHBOUR_AVX512
+    index_t* off = out.offsets.data();
+    const index_t nblk = (n + kBlock - 1) / kBlock;
+    const std::size_t T = static_cast<std::size_t>(detail::thread_count());
+    if (mask_buf_.size() < T) mask_buf_.resize(T);
+    mask_at_.resize(static_cast<std::size_t>(nblk));
+    for (auto& b : mask_used_) b = 0;
+    mask_used_.resize(T, 0);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk) count_half_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), r2max, off);
+    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
+    out.indices.resize(static_cast<std::size_t>(off[n]));
+    Index* idx = out.indices.data();
+    const Index* ord = sorted_order<Index>();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk) fill_half_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
+#endif
+  }
+  /// Number of layers of cells across the last axis (the slowest axis of cell_order()).
+  index_t layer_count() const noexcept { return size() == 0 ? 0 : static_cast<index_t>(ncell_[Dim - 1]); }
+  /// out[L] = first position in cell_order() of layer L (L = 0..layer_count(); out[layers] = size()).
+  /// Each layer is at least cell_size thick.
+  void layer_starts(std::vector<index_t>& out) const {
+    const index_t nl = layer_count();
+    out.resize(static_cast<std::size_t>(nl) + 1);
+    std::uint64_t per_layer = 1;
+    for (int d = 0; d < Dim - 1; ++d) per_layer *= static_cast<std::uint64_t>(ncell_[static_cast<std::size_t>(d)]);
+    const std::uint64_t* key = sorted_key_.data();
+    const index_t n = size();
+    index_t k = 0;
+    for (index_t L = 0; L <= nl; ++L) {
+      const std::uint64_t first = static_cast<std::uint64_t>(L) * per_layer;
+      while (k < n && key[k] < first) ++k;
+      out[static_cast<std::size_t>(L)] = k;
+    }
+    out[static_cast<std::size_t>(nl)] = n;
+  }
+
   /// Same with per-particle radii: j in i's list when |x_i - x_j| < c_ij (symmetric).
   template <csr_index Index>
   void neighbour_lists(const variable_radius& v, BasicCSR<Index>& out) const {
@@ -870,6 +927,44 @@ class CellList {
       });
   }
 
+  /// half_neighbour_lists, portable path: for sorted point k only the candidates m > k (the ranges
+  /// are in cell order: those before k's own row are skipped whole, its own row from k + 1).
+  template <class Index>
+  void half_lists_generic(real r2max, BasicCSR<Index>& out) const {
+    const index_t n = size();
+    index_t* off = out.offsets.data();
+    const index_t nblk = (n + kBlock - 1) / kBlock;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk)
+      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
+        for (index_t k = cb; k < ce; ++k) {
+          const point q = sorted_point(k);
+          index_t c = 0;
+          for (int r = 0; r < nr; ++r)
+            for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m) c += squared_distance<Dim>(q, sorted_point(m)) < r2max;
+          off[order_[static_cast<std::size_t>(k)] + 1] = c;
+        }
+      });
+    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
+    out.indices.resize(static_cast<std::size_t>(off[n]));
+    Index* idx = out.indices.data();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk)
+      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
+        for (index_t k = cb; k < ce; ++k) {
+          const point q = sorted_point(k);
+          Index* dst = idx + off[order_[static_cast<std::size_t>(k)]];
+          for (int r = 0; r < nr; ++r)
+            for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m)
+              if (squared_distance<Dim>(q, sorted_point(m)) < r2max) *dst++ = static_cast<Index>(order_[static_cast<std::size_t>(m)]);
+        }
+      });
+  }
+
 #if AWJ_NEIGHBOUR_AVX512
   // AVX-512 kernels (chosen at run time when the CPU has AVX-512F): 8 candidates per step, masked
   // tails, hit masks compressed into the list. The squared distance is formed with the same
@@ -992,6 +1087,102 @@ class CellList {
             if constexpr (sizeof(Index) == 8) {
               const __m512i packed = _mm512_maskz_compress_epi64(hit, _mm512_maskz_loadu_epi64(hit, ord + m));
               if (end - dst >= 8)  // a full store stays inside this list (the tail is rewritten)
+                _mm512_storeu_si512(static_cast<void*>(dst), packed);
+              else
+                _mm512_mask_storeu_epi64(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
+            } else {
+              const __m256i packed = _mm256_maskz_compress_epi32(hit, _mm256_maskz_loadu_epi32(hit, ord + m));
+              if (end - dst >= 8)
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), packed);
+              else
+                _mm256_mask_storeu_epi32(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
+            }
+            dst += p;
+          }
+        }
+      }
+    }
+  }
+  /// half_neighbour_lists, pass 1: list sizes and hit masks (candidates m > k only; the mask
+  /// record of a cell is [cell end, nr, ranges] then each particle's masks, pass 2 recomputing
+  /// the same per-particle range starts).
+  AWJ_NEIGHBOUR_AVX512_TARGET void count_half_block_avx512(index_t blk, index_t kb, index_t ke, real r2max, index_t* off) const {
+    const __m512d r2v = _mm512_set1_pd(r2max);
+    const real* X[Dim];
+    for (int d = 0; d < Dim; ++d) X[d] = xs_[static_cast<std::size_t>(d)].data();
+    const index_t* ord = order_.data();
+    const std::size_t t = static_cast<std::size_t>(detail::thread_id());
+    std::vector<std::uint8_t>& buf = mask_buf_[t];
+    std::size_t pos = mask_used_[t];
+    mask_at_[static_cast<std::size_t>(blk)] = {t, pos};
+    index_t be[2 * kMaxRanges];
+    const std::uint64_t* key = sorted_key_.data();
+    for (index_t cb = kb, ce; cb < ke; cb = ce) {
+      ce = cb + 1;
+      while (ce < ke && key[ce] == key[cb]) ++ce;
+      const int nr = cell_ranges(cb, be);
+      std::size_t steps = 0;
+      for (int r = 0; r < nr; ++r) steps += static_cast<std::size_t>((be[2 * r + 1] - be[2 * r] + 7) / 8);
+      const std::size_t head = sizeof(index_t) * (2 + 2 * static_cast<std::size_t>(nr));
+      const std::size_t need = pos + head + steps * static_cast<std::size_t>(ce - cb);  // an upper bound
+      if (buf.size() < need) buf.resize(std::max(need, 2 * buf.size()));
+      {
+        const index_t h2[2] = {ce, nr};
+        std::memcpy(buf.data() + pos, h2, sizeof h2);
+        std::memcpy(buf.data() + pos + sizeof h2, be, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
+      }
+      std::uint8_t* mk = buf.data() + pos + head;
+      for (index_t k = cb; k < ce; ++k) {
+        __m512d qv[Dim];
+        for (int d = 0; d < Dim; ++d) qv[d] = _mm512_set1_pd(X[d][k]);
+        int c = 0;
+        for (int r = 0; r < nr; ++r) {
+          const index_t e = be[2 * r + 1];
+          index_t m = std::max(be[2 * r], k + 1);
+          for (; m + 8 <= e; m += 8) {
+            const __mmask8 hit = _mm512_cmp_pd_mask(d2_8(qv, X, m), r2v, _CMP_LT_OQ);
+            *mk++ = static_cast<std::uint8_t>(hit);
+            c += __builtin_popcount(static_cast<unsigned>(hit));
+          }
+          if (m < e) {
+            const __mmask8 lm = static_cast<__mmask8>((1u << (e - m)) - 1u);
+            const __mmask8 hit = _mm512_mask_cmp_pd_mask(lm, d2_8(qv, X, m, lm), r2v, _CMP_LT_OQ);
+            *mk++ = static_cast<std::uint8_t>(hit);
+            c += __builtin_popcount(static_cast<unsigned>(hit));
+          }
+        }
+        off[ord[k] + 1] = c;
+      }
+      pos = static_cast<std::size_t>(mk - buf.data());
+    }
+    mask_used_[t] = pos;
+  }
+  /// half_neighbour_lists, pass 2: each list written at its place from the stored hit masks.
+  template <class Index>
+  AWJ_NEIGHBOUR_AVX512_TARGET void fill_half_block_avx512(index_t blk, index_t kb, index_t ke, const index_t* off, const Index* ord,
+                                                          Index* idx) const {
+    const auto at = mask_at_[static_cast<std::size_t>(blk)];
+    const std::uint8_t* mk = mask_buf_[at.first].data() + at.second;
+    index_t be[2 * kMaxRanges];
+    for (index_t cb = kb, ce; cb < ke; cb = ce) {
+      index_t h2[2];
+      std::memcpy(h2, mk, sizeof h2);
+      ce = h2[0];
+      const int nr = static_cast<int>(h2[1]);
+      std::memcpy(be, mk + sizeof h2, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
+      mk += sizeof h2 + sizeof(index_t) * 2 * static_cast<std::size_t>(nr);
+      for (index_t k = cb; k < ce; ++k) {
+        const index_t i = order_[static_cast<std::size_t>(k)];
+        Index* dst = idx + off[i];
+        Index* const end = idx + off[i + 1];
+        for (int r = 0; r < nr; ++r) {
+          const index_t e = be[2 * r + 1];
+          for (index_t m = std::max(be[2 * r], k + 1); m < e; m += 8) {
+            const __mmask8 hit = static_cast<__mmask8>(*mk++);
+            const int p = __builtin_popcount(static_cast<unsigned>(hit));
+            if constexpr (sizeof(Index) == 8) {
+              const __m512i packed = _mm512_maskz_compress_epi64(hit, _mm512_maskz_loadu_epi64(hit, ord + m));
+              if (end - dst >= 8)
                 _mm512_storeu_si512(static_cast<void*>(dst), packed);
               else
                 _mm512_mask_storeu_epi64(dst, static_cast<__mmask8>((1u << p) - 1u), packed);

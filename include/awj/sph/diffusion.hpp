@@ -12,6 +12,9 @@
 //   static constexpr bool enabled
 //   real delta() const                            the dimensionless coefficient (about 0.1)
 //   real psi(real rho_i, real rho_j, const vec<Dim>& x_ji) const
+// and may provide psi_components(rho_i, rho_j, x0, x1, x2), the same from the components of x_ji
+// (x2 = 0 in 2D): the solver's pair loops use it when present, because a vector object built per
+// pair keeps GCC from vectorising them.
 //
 //  - NoDiffusion: the plain scheme (psi = 0); for the stability tests.
 //  - MolteniColagrossi2009: psi = rho_j - rho_i (eq. 8 of the paper). It also diffuses the
@@ -43,6 +46,7 @@ struct NoDiffusion {
   real delta() const noexcept { return 0; }
   template <int Dim>
   real psi(real, real, const vec<Dim>&) const noexcept { return 0; }
+  real psi_components(real, real, real, real, real) const noexcept { return 0; }
 };
 
 class MolteniColagrossi2009 {
@@ -54,6 +58,7 @@ class MolteniColagrossi2009 {
   real delta() const noexcept { return delta_; }
   template <int Dim>
   real psi(real rho_i, real rho_j, const vec<Dim>&) const noexcept { return rho_j - rho_i; }
+  real psi_components(real rho_i, real rho_j, real, real, real) const noexcept { return rho_j - rho_i; }
 
 private:
   real delta_ = 0.1;
@@ -73,6 +78,10 @@ class Fourtakas2019 {
   }
   real delta() const noexcept { return delta_; }
   real psi(real rho_i, real rho_j, const vec<Dim>& x_ji) const noexcept { return (rho_j - rho_i) - k_.dot(x_ji); }
+  real psi_components(real rho_i, real rho_j, real x0, real x1, real x2) const noexcept {
+    if constexpr (Dim == 3) return (rho_j - rho_i) - (k_[0] * x0 + k_[1] * x1 + k_[Dim - 1] * x2);
+    else { (void)x2; return (rho_j - rho_i) - (k_[0] * x0 + k_[1] * x1); }
+  }
 
  private:
   real delta_;

@@ -51,18 +51,15 @@
 #include "eos.hpp"
 #include "kernels.hpp"
 
-// sqrt of a sum of squares never sets errno: without errno GCC vectorises the pair loops. The
-// optimize attribute is GCC's; clang has none (and warns), so it gets the loops without it.
-#if defined(__GNUC__) && !defined(__clang__)
-#define AWJ_SPH_NO_ERRNO , optimize("no-math-errno")
-#define AWJ_SPH_GENERIC __attribute__((optimize("no-math-errno")))
-#else
-#define AWJ_SPH_NO_ERRNO
-#define AWJ_SPH_GENERIC
-#endif
+// The pair loops vectorise (GCC 12, AVX-512: gathers, one scatter per pair) only when sqrt need not
+// set errno, i.e. under -fno-math-errno (part of -ffast-math; clang's default): with errno GCC
+// splits each sqrt into a branch and a libm call, and the loop stays scalar. A function attribute
+// optimize("no-math-errno") does not reach the inlined loop bodies (checked with -fopt-info-vec),
+// so the flag is a compile option: the project's own targets set it (CMakeLists.txt,
+// awj_project_options) and docs/performance.md asks downstream builds to set it too.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(AWJ_SPH_NO_SIMD)
 #define AWJ_SPH_AVX512 1
-#define AWJ_SPH_AVX512_TARGET __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma") AWJ_SPH_NO_ERRNO))
+#define AWJ_SPH_AVX512_TARGET __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
 #else
 #define AWJ_SPH_AVX512 0
 #endif
@@ -634,15 +631,13 @@ class Solver {
     tick(phase::search);
     if (s_.neighbour_skin > 0 && s_.periodic_axis < 0) {
       const real Rs = (1 + s_.neighbour_skin) * R;
-      search_.neighbour_lists(Rs, csr_);
-      build_half_lists(Rs, skin_half_);
+      make_half_lists(Rs, skin_half_);
       filter_half_lists(R);
       const auto x = P_.template span<awj::field::position<Dim>>();
       x_build_.assign(x.begin(), x.end());
       lists_valid_ = true;
     } else {
-      search_.neighbour_lists(R, csr_);
-      build_half_lists(R, half_);
+      make_half_lists(R, half_);
     }
     ++list_builds_;
     tick(phase::lists);
@@ -850,31 +845,72 @@ class Solver {
     }
   }
 
-  // slabs across the longest axis of the bounding box, the particles grouped by slab (increasing
+  // bounding box of the particles (images included)
+  void bounding_box(std::array<real, Dim>& lo, std::array<real, Dim>& hi) const {
+    const index_t n = static_cast<index_t>(P_.size());
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    lo.fill(std::numeric_limits<real>::infinity());
+    hi.fill(-std::numeric_limits<real>::infinity());
+    real* lop = lo.data();
+    real* hip = hi.data();
+#pragma omp parallel for reduction(min : lop[:Dim]) reduction(max : hip[:Dim]) schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i)
+      for (int a = 0; a < Dim; ++a) {
+        lop[a] = std::min(lop[a], x[i][a]);
+        hip[a] = std::max(hip[a], x[i][a]);
+      }
+  }
+  // the slab axis: the last axis when it is at least half the longest (the search's cell order
+  // runs along it slowest, so slabs across it are contiguous in memory), else the longest
+  static int slab_axis(const std::array<real, Dim>& lo, const std::array<real, Dim>& hi) noexcept {
+    int ax = 0;
+    for (int a = 1; a < Dim; ++a)
+      if (hi[a] - lo[a] > hi[ax] - lo[ax]) ax = a;
+    if (hi[Dim - 1] - lo[Dim - 1] >= 0.5 * (hi[ax] - lo[ax])) ax = Dim - 1;
+    return ax;
+  }
+
+  // The owned half lists within radius (out) and the slabs of the pair loops. Straight from the
+  // search when it can (neighbour::CellList::half_neighbour_lists: each pair owned by the
+  // particle first in the cell order; the slabs are the search's layers of cells across its
+  // slowest axis, the last one, so a pair spans one layer or two neighbouring ones): no full
+  // lists, half the distance tests. That needs the last axis to be the slab axis, and nothing
+  // else reading the full lists (the wall states and the summation density do). Otherwise the
+  // full lists csr_ and the derivation of build_half_lists. Both give every pair once with the
+  // sums of each particle in a fixed order (bit-identical for any thread count).
+  void make_half_lists(real radius, neighbour::CSR32& out) {
+    if constexpr (requires(const Search& q, neighbour::CSR32& c, std::vector<index_t>& v) {
+                    q.half_neighbour_lists(real(1), c);
+                    q.layer_starts(v);
+                    q.layer_count();
+                    q.cell_order();
+                  }) {
+      const index_t n = static_cast<index_t>(P_.size());
+      if (n_walls_ == 0 && s_.density != density_mode::summation && n > 0 && search_.layer_count() <= n + 1) {
+        std::array<real, Dim> lo, hi;
+        bounding_box(lo, hi);
+        if (slab_axis(lo, hi) == Dim - 1) {
+          search_.half_neighbour_lists(radius, out);
+          search_.layer_starts(slab_start_);
+          const auto ord = search_.cell_order();
+          slab_order_.assign(ord.begin(), ord.end());
+          return;
+        }
+      }
+    }
+    search_.neighbour_lists(radius, csr_);
+    build_half_lists(radius, out);
+  }
+
+  // slabs across the slab axis of the bounding box, the particles grouped by slab (increasing
   // index within one), and the owned half lists derived from the full lists csr_ (list order
   // kept); pairs with no fluid particle are dropped (they have no term in the pair loops)
   void build_half_lists(real radius, neighbour::CSR32& out) {
     const index_t n = static_cast<index_t>(P_.size());
     const auto x = P_.template span<awj::field::position<Dim>>();
     std::array<real, Dim> lo, hi;
-    lo.fill(std::numeric_limits<real>::infinity());
-    hi.fill(-std::numeric_limits<real>::infinity());
-    {
-      real* lop = lo.data();
-      real* hip = hi.data();
-#pragma omp parallel for reduction(min : lop[:Dim]) reduction(max : hip[:Dim]) schedule(static) if (n > parallel_threshold)
-      for (index_t i = 0; i < n; ++i)
-        for (int a = 0; a < Dim; ++a) {
-          lop[a] = std::min(lop[a], x[i][a]);
-          hip[a] = std::max(hip[a], x[i][a]);
-        }
-    }
-    // the last axis when it is at least half the longest: the search's cell order runs along it
-    // slowest, so slabs across it are contiguous in memory once the particles are reordered
-    int ax = 0;
-    for (int a = 1; a < Dim; ++a)
-      if (hi[a] - lo[a] > hi[ax] - lo[ax]) ax = a;
-    if (hi[Dim - 1] - lo[Dim - 1] >= 0.5 * (hi[ax] - lo[ax])) ax = Dim - 1;
+    bounding_box(lo, hi);
+    const int ax = slab_axis(lo, hi);
     // width slightly above the radius: a listed pair (|dx| < radius) then spans at most two
     // neighbouring slabs also after the rounding of the division
     // (and at least extent / n, so that a stray particle far away cannot make more slabs than
@@ -989,15 +1025,17 @@ class Solver {
 #endif
     continuity_generic(b, e);
   }
-  AWJ_SPH_GENERIC void continuity_generic(index_t b, index_t e) { continuity_body(b, e); }
+  void continuity_generic(index_t b, index_t e) { continuity_body(b, e); }
 #if AWJ_SPH_AVX512
   AWJ_SPH_AVX512_TARGET void continuity_block_avx512(index_t b, index_t e) { continuity_body(b, e); }
 #endif
   // drho_i/dt = sum_j m_j v_ij . grad W_ij (walls seen at rest) + delta-SPH (fluid neighbours),
   // for both particles of each owned pair of the particles slab_order_[qb, qe)
   AWJ_SPH_INLINE void continuity_body(index_t qb, index_t qe) {
-    const point* x = P_.template span<awj::field::position<Dim>>().data();
-    const point* v = P_.template span<awj::field::velocity<Dim>>().data();
+    // positions and velocities read as flat arrays (component c of particle j at Dim j + c): GCC
+    // forms a gather only from base + index * {1, 2, 4, 8}, not from the 24-byte stride of x[j][c]
+    const real* xf = flat(P_.template span<awj::field::position<Dim>>().data());
+    const real* vf = flat(P_.template span<awj::field::velocity<Dim>>().data());
     const real* m = P_.template span<awj::field::mass>().data();
     const real* rho = P_.template span<awj::field::density>().data();
     real* drho = P_.template span<field::density_rate>().data();
@@ -1013,31 +1051,29 @@ class Solver {
     const D dif = diff_;
     for (index_t q = qb; q < qe; ++q) {
       const index_t i = order[q];
-      const point xi = x[i], vi = v[i];
+      const real xi0 = xf[Dim * i], xi1 = xf[Dim * i + 1], xi2 = Dim == 3 ? xf[Dim * i + Dim - 1] : real(0);
+      const real vi0 = vf[Dim * i], vi1 = vf[Dim * i + 1], vi2 = Dim == 3 ? vf[Dim * i + Dim - 1] : real(0);
       const real rhoi = rho[i], mi = m[i], wi = nf[i], iri = irho[i];
       real dri = 0;
       const index_t k0 = off[i], k1 = off[i + 1];
 #pragma omp simd reduction(+ : dri)
       for (index_t k = k0; k < k1; ++k) {
-        const index_t j = nb[k];
+        const std::int32_t j = nb[k];
         const real wj = nf[j];
-        const real d0 = xi[0] - x[j][0], d1 = xi[1] - x[j][1], d2 = Dim == 3 ? xi[Dim - 1] - x[j][Dim - 1] : real(0);
+        const real d0 = xi0 - xf[Dim * j], d1 = xi1 - xf[Dim * j + 1], d2 = Dim == 3 ? xi2 - xf[Dim * j + Dim - 1] : real(0);
+        const real vj0 = vf[Dim * j], vj1 = vf[Dim * j + 1], vj2 = Dim == 3 ? vf[Dim * j + Dim - 1] : real(0);
         const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
         // v_ij . x_ij seen from i (wall j at rest) and v_ji . x_ji seen from j (wall i at rest)
-        real vti = (vi[0] - wj * v[j][0]) * d0 + (vi[1] - wj * v[j][1]) * d1;
-        real vtj = (wi * vi[0] - v[j][0]) * d0 + (wi * vi[1] - v[j][1]) * d1;
-        if constexpr (Dim == 3) {
-          vti += (vi[Dim - 1] - wj * v[j][Dim - 1]) * d2;
-          vtj += (wi * vi[Dim - 1] - v[j][Dim - 1]) * d2;
-        }
+        const real vti = (vi0 - wj * vj0) * d0 + (vi1 - wj * vj1) * d1 + (vi2 - wj * vj2) * d2;
+        const real vtj = (wi * vi0 - vj0) * d0 + (wi * vi1 - vj1) * d1 + (wi * vi2 - vj2) * d2;
         const real r = std::sqrt(r2);
         const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
         const real rhoj = rho[j];
         real ti = m[j] * F * vti, tj = mi * F * vtj;
         if constexpr (D::enabled) {
           const real cd = dcoef * (-F * r2) / (r2 + eta2);
-          ti += cd * wj * dif.psi(rhoi, rhoj, minus_vec(d0, d1, d2)) * m[j] * irho[j];
-          tj += cd * wi * dif.psi(rhoj, rhoi, plus_vec(d0, d1, d2)) * mi * iri;
+          ti += cd * wj * psi_of(dif, rhoi, rhoj, -d0, -d1, -d2) * m[j] * irho[j];
+          tj += cd * wi * psi_of(dif, rhoj, rhoi, d0, d1, d2) * mi * iri;
         }
         dri += ti;
         drho[j] += ff[j] * tj;
@@ -1045,6 +1081,19 @@ class Solver {
       drho[i] += ff[i] * dri;
     }
   }
+  // psi of the diffusion policy for x_ji = (x0, x1, x2): its component form when it has one (no
+  // vector object per pair: the loops stay vectorisable), else its vec form
+  AWJ_SPH_INLINE static real psi_of(const D& d, real rho_i, real rho_j, real x0, real x1, real x2) noexcept {
+    if constexpr (requires { { d.psi_components(rho_i, rho_j, x0, x1, x2) } -> std::convertible_to<real>; })
+      return d.psi_components(rho_i, rho_j, x0, x1, x2);
+    else
+      return d.psi(rho_i, rho_j, plus_vec(x0, x1, x2));
+  }
+  static const real* flat(const point* p) noexcept {
+    static_assert(sizeof(point) == Dim * sizeof(real), "awj: positions and velocities are Dim packed reals");
+    return reinterpret_cast<const real*>(p);
+  }
+  static real* flat(point* p) noexcept { return reinterpret_cast<real*>(p); }
 
   template <bool Continuity, bool Extras>
   void force_block(index_t b, index_t e) {
@@ -1054,7 +1103,7 @@ class Solver {
     force_generic<Continuity, Extras>(b, e);
   }
   template <bool Continuity, bool Extras>
-  AWJ_SPH_GENERIC void force_generic(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
+  void force_generic(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
 #if AWJ_SPH_AVX512
   template <bool Continuity, bool Extras>
   AWJ_SPH_AVX512_TARGET void force_block_avx512(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
@@ -1064,14 +1113,16 @@ class Solver {
   // owned pair of the particles slab_order_[qb, qe) (gravity and eps are applied by force_pass)
   template <bool Continuity, bool Extras>
   AWJ_SPH_INLINE void force_body(index_t qb, index_t qe) {
-    const point* x = P_.template span<awj::field::position<Dim>>().data();
-    const point* v = P_.template span<awj::field::velocity<Dim>>().data();
+    const real* xf = flat(P_.template span<awj::field::position<Dim>>().data());
+    const real* vf = flat(P_.template span<awj::field::velocity<Dim>>().data());
     const real* m = P_.template span<awj::field::mass>().data();
     const real* rho = P_.template span<awj::field::density>().data();
     const real* c = P_.template span<field::sound_speed>().data();
     point* acc = P_.template span<field::acceleration<Dim>>().data();
+    real* af = flat(acc);
     real* drho = P_.template span<field::density_rate>().data();
     point* xs = P_.template span<field::xsph<Dim>>().data();
+    real* xsf = flat(xs);
     const real* nf = nf_.data();
     const real* ff = ff_.data();
     const real* irho = irho_.data();
@@ -1086,16 +1137,18 @@ class Solver {
     const D dif = diff_;
     for (index_t q = qb; q < qe; ++q) {
       const index_t i = order[q];
-      const point xi = x[i], vi = v[i];
+      const real xi0 = xf[Dim * i], xi1 = xf[Dim * i + 1], xi2 = Dim == 3 ? xf[Dim * i + Dim - 1] : real(0);
+      const real vi0 = vf[Dim * i], vi1 = vf[Dim * i + 1], vi2 = Dim == 3 ? vf[Dim * i + Dim - 1] : real(0);
       const real rhoi = rho[i], pri = pr2[i], ci = c[i], iri = irho[i], mi = m[i], wi = nf[i];
       real a0 = 0, a1 = 0, a2 = 0, s0 = 0, s1 = 0, s2 = 0, dri = 0;
       const index_t k0 = off[i], k1 = off[i + 1];
 #pragma omp simd reduction(+ : a0, a1, a2, s0, s1, s2, dri)
       for (index_t k = k0; k < k1; ++k) {
-        const index_t j = nb[k];
+        const std::int32_t j = nb[k];
         const real fj = ff[j];
-        const real d0 = xi[0] - x[j][0], d1 = xi[1] - x[j][1], d2 = Dim == 3 ? xi[Dim - 1] - x[j][Dim - 1] : real(0);
-        const real u0 = vi[0] - v[j][0], u1 = vi[1] - v[j][1], u2 = Dim == 3 ? vi[Dim - 1] - v[j][Dim - 1] : real(0);
+        const real d0 = xi0 - xf[Dim * j], d1 = xi1 - xf[Dim * j + 1], d2 = Dim == 3 ? xi2 - xf[Dim * j + Dim - 1] : real(0);
+        const real vj0 = vf[Dim * j], vj1 = vf[Dim * j + 1], vj2 = Dim == 3 ? vf[Dim * j + Dim - 1] : real(0);
+        const real u0 = vi0 - vj0, u1 = vi1 - vj1, u2 = vi2 - vj2;
         const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
         const real vx = u0 * d0 + u1 * d1 + u2 * d2;
         const real r = std::sqrt(r2);
@@ -1103,47 +1156,47 @@ class Solver {
         const real rhoj = rho[j];
         // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division;
         // symmetric in (i, j), and so is the pressure term: a_j gets +m_i P F x_ij
-        const real av = vx < 0 ? -alpha_h * (ci + c[j]) * vx / ((r2 + eta2) * (rhoi + rhoj)) : real(0);
+        // (c_j loaded and the quotient formed in every lane, then selected: a load under the
+        // condition would be a masked gather, which GCC 12 does not vectorise)
+        const real cj = c[j];
+        const real avq = -alpha_h * (ci + cj) * vx / ((r2 + eta2) * (rhoi + rhoj));
+        const real av = vx < 0 ? avq : real(0);
         const real P = (pri + pr2[j] + av) * F;
         const real spi = -m[j] * P, spj = fj * mi * P;
         a0 += spi * d0;
         a1 += spi * d1;
         a2 += spi * d2;
-        acc[j][0] += spj * d0;
-        acc[j][1] += spj * d1;
-        if constexpr (Dim == 3) acc[j][Dim - 1] += spj * d2;
+        af[Dim * j] += spj * d0;
+        af[Dim * j + 1] += spj * d1;
+        if constexpr (Dim == 3) af[Dim * j + Dim - 1] += spj * d2;
         if constexpr (Extras) {
           // laminar viscosity (symmetric factor, v_ji = -v_ij) and XSPH (walls not averaged)
-          const real vf = nu * (iri + irho[j]) * F * r2 / (r2 + eta2_visc);
-          const real svi = m[j] * vf, svj = -fj * mi * vf;
+          const real vfac = nu * (iri + irho[j]) * F * r2 / (r2 + eta2_visc);
+          const real svi = m[j] * vfac, svj = -fj * mi * vfac;
           a0 += svi * u0;
           a1 += svi * u1;
           a2 += svi * u2;
-          acc[j][0] += svj * u0;
-          acc[j][1] += svj * u1;
-          if constexpr (Dim == 3) acc[j][Dim - 1] += svj * u2;
+          af[Dim * j] += svj * u0;
+          af[Dim * j + 1] += svj * u1;
+          if constexpr (Dim == 3) af[Dim * j + Dim - 1] += svj * u2;
           const real wf = r2 > 0 ? kern.W(r, h) / (0.5 * (rhoi + rhoj)) : real(0);
           const real sxi = -nf[j] * m[j] * wf, sxj = fj * wi * mi * wf;
           s0 += sxi * u0;
           s1 += sxi * u1;
           s2 += sxi * u2;
-          xs[j][0] += sxj * u0;
-          xs[j][1] += sxj * u1;
-          if constexpr (Dim == 3) xs[j][Dim - 1] += sxj * u2;
+          xsf[Dim * j] += sxj * u0;
+          xsf[Dim * j + 1] += sxj * u1;
+          if constexpr (Dim == 3) xsf[Dim * j + Dim - 1] += sxj * u2;
         }
         if constexpr (Continuity) {
           const real wj = nf[j];
-          real vti = (vi[0] - wj * v[j][0]) * d0 + (vi[1] - wj * v[j][1]) * d1;
-          real vtj = (wi * vi[0] - v[j][0]) * d0 + (wi * vi[1] - v[j][1]) * d1;
-          if constexpr (Dim == 3) {
-            vti += (vi[Dim - 1] - wj * v[j][Dim - 1]) * d2;
-            vtj += (wi * vi[Dim - 1] - v[j][Dim - 1]) * d2;
-          }
+          const real vti = (vi0 - wj * vj0) * d0 + (vi1 - wj * vj1) * d1 + (vi2 - wj * vj2) * d2;
+          const real vtj = (wi * vi0 - vj0) * d0 + (wi * vi1 - vj1) * d1 + (wi * vi2 - vj2) * d2;
           real ti = m[j] * F * vti, tj = mi * F * vtj;
           if constexpr (D::enabled) {
             const real cd = dcoef * (-F * r2) / (r2 + eta2);
-            ti += cd * wj * dif.psi(rhoi, rhoj, minus_vec(d0, d1, d2)) * m[j] * irho[j];
-            tj += cd * wi * dif.psi(rhoj, rhoi, plus_vec(d0, d1, d2)) * mi * iri;
+            ti += cd * wj * psi_of(dif, rhoi, rhoj, -d0, -d1, -d2) * m[j] * irho[j];
+            tj += cd * wi * psi_of(dif, rhoj, rhoi, d0, d1, d2) * mi * iri;
           }
           dri += ti;
           drho[j] += fj * tj;

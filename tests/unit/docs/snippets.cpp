@@ -189,6 +189,14 @@ TEST_CASE("docs: the neighbour-search snippets of docs/neighbour.md compile and 
   // end doc
   // 3 axes x 5 x 6 x 6 nearest-neighbour pairs at 1 mm (r = 1.1 mm)
   CHECK(pairs == 3 * 5 * 6 * 6);
+  // doc: neighbour.md half lists
+  awj::neighbour::CSR32 half;
+  cells.half_neighbour_lists(r, half);             // each pair once: j in i's list when j comes later in cell order
+  std::vector<awj::index_t> layers;
+  cells.layer_starts(layers);                      // where each layer of cells across the last axis starts in cell order
+  // end doc
+  CHECK(half.total() == pairs);
+  CHECK(layers.back() == cells.size());
   // an inner point: 6 faces + 12 edges within 1.5 mm, not itself (the pair loops skip i == j)
   CHECK(rho[static_cast<std::size_t>(2 * 36 + 2 * 6 + 2)] > 6 * m[0] * W.W(1e-3, h));
   CHECK(count[static_cast<std::size_t>(2 * 36 + 2 * 6 + 2)] == 6);

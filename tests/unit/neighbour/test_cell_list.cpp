@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 #ifdef _OPENMP
 #include <omp.h>
@@ -340,6 +341,69 @@ TEST_CASE("neighbour: same lists with 1 and 2 threads, and cell order is a permu
   std::vector<index_t> s = o1;
   std::sort(s.begin(), s.end());
   for (index_t i = 0; i < static_cast<index_t>(s.size()); ++i) REQUIRE(s[static_cast<std::size_t>(i)] == i);
+}
+
+TEST_CASE("neighbour: half lists hold each pair of the full lists once - in the list of the point first in cell order - and pairs span neighbouring layers") {
+  // Random 3D and 2D sets, clustered sets and coincident points, dense and sparse grids, both
+  // paths (AVX-512 where the CPU has it, and the portable one), 64- and 32-bit lists: the half
+  // lists must be exactly the full lists cut to the later partner in cell order (same order of
+  // neighbours), and the layers across the last axis must put the two points of every pair in
+  // the same layer or in neighbouring ones (the race-free colouring of SPH's pair loops).
+  auto check = [](const auto& x, real radius, grid_options opt) {
+    constexpr int D = std::remove_cvref_t<decltype(x[0])>::RowsAtCompileTime;
+    for (bool simd : {true, false}) {
+      opt.use_simd = simd;
+      CellList<D> c(opt);
+      c.build(x, radius);
+      CSR full, half;
+      CSR32 half32;
+      c.neighbour_lists(radius, full);
+      c.half_neighbour_lists(radius, half);
+      c.half_neighbour_lists(radius, half32);
+      const index_t n = static_cast<index_t>(x.size());
+      std::vector<index_t> pos(static_cast<std::size_t>(n));
+      for (index_t k = 0; k < n; ++k) pos[static_cast<std::size_t>(c.cell_order()[static_cast<std::size_t>(k)])] = k;
+      REQUIRE(2 * half.total() == full.total());
+      std::vector<index_t> layers;
+      c.layer_starts(layers);
+      REQUIRE(layers.size() == static_cast<std::size_t>(c.layer_count()) + 1);
+      REQUIRE(layers.back() == n);
+      auto layer_of = [&](index_t i) {
+        const index_t k = pos[static_cast<std::size_t>(i)];
+        return static_cast<index_t>(std::upper_bound(layers.begin(), layers.end(), k) - layers.begin()) - 1;
+      };
+      bool same = true, order = true, span = true;
+      for (index_t i = 0; i < n; ++i) {
+        std::vector<index_t> cut;
+        for (index_t k = full.offsets[static_cast<std::size_t>(i)]; k < full.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+          const index_t j = full.indices[static_cast<std::size_t>(k)];
+          if (pos[static_cast<std::size_t>(j)] > pos[static_cast<std::size_t>(i)]) cut.push_back(j);
+        }
+        const auto b = half.offsets[static_cast<std::size_t>(i)], e = half.offsets[static_cast<std::size_t>(i) + 1];
+        same = same && std::equal(cut.begin(), cut.end(), half.indices.begin() + b, half.indices.begin() + e) &&
+               half32.offsets[static_cast<std::size_t>(i)] == b;
+        for (index_t k = b; k < e; ++k) {
+          const index_t j = half.indices[static_cast<std::size_t>(k)];
+          order = order && half32.indices[static_cast<std::size_t>(k)] == j;
+          const index_t d = layer_of(j) - layer_of(i);
+          span = span && (d == 0 || d == 1);
+        }
+      }
+      CHECK(same);
+      CHECK(order);
+      CHECK(span);
+      CHECK(half.total() > 0);
+    }
+  };
+  for (auto layout : {grid_layout::dense, grid_layout::sparse}) {
+    grid_options opt;
+    opt.layout = layout;
+    check(random_box<3>(3000, -1.0, 1.0, 5), 0.2, opt);
+    check(random_box<2>(2000, 0.0, 3.0, 6), 0.15, opt);
+    check(clustered<3>(3000, 8), 0.05, opt);
+    pts<3> same_point(40, vec3(0.1, 0.2, 0.3));  // coincident points: every pair, once
+    check(same_point, 0.1, opt);
+  }
 }
 
 TEST_CASE("neighbour: errors name the particle or the parameter") {

@@ -157,6 +157,9 @@ TEST_CASE("reliability: the neighbour search is identical with 1 and 2 threads o
         c.neighbour_lists(1.6, l32);
         r.ints.push_back(l64.offsets);
         r.ints.push_back(l64.indices);
+        c.half_neighbour_lists(1.6, l64);  // the half lists in cell order (SPH's pair loops)
+        r.ints.push_back(l64.offsets);
+        r.ints.push_back(l64.indices);
         (simd ? r.csr32_simd : r.csr32_plain) = l32.indices;
         if (!simd) continue;
         const neighbour::variable_radius v{radius, neighbour::combine::sum, 0.0};
