@@ -1063,20 +1063,12 @@ class Solver {
         const real d0 = xi0 - xf[Dim * j], d1 = xi1 - xf[Dim * j + 1], d2 = Dim == 3 ? xi2 - xf[Dim * j + Dim - 1] : real(0);
         const real vj0 = vf[Dim * j], vj1 = vf[Dim * j + 1], vj2 = Dim == 3 ? vf[Dim * j + Dim - 1] : real(0);
         const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        // v_ij . x_ij seen from i (wall j at rest) and v_ji . x_ji seen from j (wall i at rest)
-        const real vti = (vi0 - wj * vj0) * d0 + (vi1 - wj * vj1) * d1 + (vi2 - wj * vj2) * d2;
-        const real vtj = (wi * vi0 - vj0) * d0 + (wi * vi1 - vj1) * d1 + (wi * vi2 - vj2) * d2;
         const real r = std::sqrt(r2);
         const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
-        const real rhoj = rho[j];
-        real ti = m[j] * F * vti, tj = mi * F * vtj;
-        if constexpr (D::enabled) {
-          const real cd = dcoef * (-F * r2) / (r2 + eta2);
-          ti += cd * wj * psi_of(dif, rhoi, rhoj, -d0, -d1, -d2) * m[j] * irho[j];
-          tj += cd * wi * psi_of(dif, rhoj, rhoi, d0, d1, d2) * mi * iri;
-        }
-        dri += ti;
-        drho[j] += ff[j] * tj;
+        const auto t = continuity_pair(dif, dcoef, eta2, {vi0, vi1, vi2}, {vj0, vj1, vj2}, {d0, d1, d2}, r2, F, wi, wj, mi, m[j], rhoi,
+                                       rho[j], iri, irho[j]);
+        dri += t.i;
+        drho[j] += ff[j] * t.j;
       }
       drho[i] += ff[i] * dri;
     }
@@ -1088,6 +1080,30 @@ class Solver {
       return d.psi_components(rho_i, rho_j, x0, x1, x2);
     else
       return d.psi(rho_i, rho_j, plus_vec(x0, x1, x2));
+  }
+  // The continuity and delta-SPH terms of one pair, for i and for j (one function for the
+  // continuity pass and the predictor-corrector's fused pass): drho_i/dt gets m_j F v_ij . x_ij
+  // with a wall j seen at rest (w_j = 0), drho_j/dt the same seen from j; F = W'(r)/r,
+  // x_ij = d, the diffusion between fluid particles only (w = 1).
+  struct pair_terms {
+    real i, j;
+  };
+  struct xyz {
+    real c0, c1, c2;
+  };
+  AWJ_SPH_INLINE static pair_terms continuity_pair(const D& dif, real dcoef, real eta2, xyz vi, xyz vj, xyz d, real r2, real F,
+                                                   real wi, real wj, real mi, real mj, real rhoi, real rhoj, real iri, real irj) noexcept {
+    const real vti = (vi.c0 - wj * vj.c0) * d.c0 + (vi.c1 - wj * vj.c1) * d.c1 + (vi.c2 - wj * vj.c2) * d.c2;
+    const real vtj = (wi * vi.c0 - vj.c0) * d.c0 + (wi * vi.c1 - vj.c1) * d.c1 + (wi * vi.c2 - vj.c2) * d.c2;
+    real ti = mj * F * vti, tj = mi * F * vtj;
+    if constexpr (D::enabled) {
+      const real cd = dcoef * (-F * r2) / (r2 + eta2);
+      ti += cd * wj * psi_of(dif, rhoi, rhoj, -d.c0, -d.c1, -d.c2) * mj * irj;
+      tj += cd * wi * psi_of(dif, rhoj, rhoi, d.c0, d.c1, d.c2) * mi * iri;
+    } else {
+      (void)dif, (void)dcoef, (void)eta2, (void)rhoi, (void)rhoj, (void)iri, (void)irj;
+    }
+    return {ti, tj};
   }
   static const real* flat(const point* p) noexcept {
     static_assert(sizeof(point) == Dim * sizeof(real), "awj: positions and velocities are Dim packed reals");
@@ -1189,17 +1205,10 @@ class Solver {
           if constexpr (Dim == 3) xsf[Dim * j + Dim - 1] += sxj * u2;
         }
         if constexpr (Continuity) {
-          const real wj = nf[j];
-          const real vti = (vi0 - wj * vj0) * d0 + (vi1 - wj * vj1) * d1 + (vi2 - wj * vj2) * d2;
-          const real vtj = (wi * vi0 - vj0) * d0 + (wi * vi1 - vj1) * d1 + (wi * vi2 - vj2) * d2;
-          real ti = m[j] * F * vti, tj = mi * F * vtj;
-          if constexpr (D::enabled) {
-            const real cd = dcoef * (-F * r2) / (r2 + eta2);
-            ti += cd * wj * psi_of(dif, rhoi, rhoj, -d0, -d1, -d2) * m[j] * irho[j];
-            tj += cd * wi * psi_of(dif, rhoj, rhoi, d0, d1, d2) * mi * iri;
-          }
-          dri += ti;
-          drho[j] += fj * tj;
+          const auto t = continuity_pair(dif, dcoef, eta2, {vi0, vi1, vi2}, {vj0, vj1, vj2}, {d0, d1, d2}, r2, F, wi, nf[j], mi, m[j], rhoi,
+                                         rhoj, iri, irho[j]);
+          dri += t.i;
+          drho[j] += fj * t.j;
         }
       }
       const real fi = ff[i];
