@@ -536,21 +536,40 @@ class Solver {
     return p;
   }
 
+  /// A half kick of one grain over h (velocity from the contact and external forces and gravity,
+  /// spin from the torque), written back: the arithmetic both half kicks of a step share.
+  struct half_kick {
+    std::span<vec3> v, w;
+    std::span<const vec3> f, fe, tq;
+    std::span<const real> m, I;
+    vec3 g;
+    AWJ_DEM_INLINE void operator()(index_t i, real h, vec3& vi, vec3& wi) const noexcept {
+      vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      wi = w[i] + (h / I[i]) * tq[i];
+      v[i] = vi;
+      w[i] = wi;
+    }
+  };
+  half_kick kicker() noexcept {
+    return {g_.template span<velocity>(),
+            g_.template span<grain_field::angular_velocity>(),
+            std::as_const(g_).template span<force>(),
+            std::as_const(g_).template span<grain_field::external_force>(),
+            std::as_const(g_).template span<grain_field::torque>(),
+            std::as_const(g_).template span<awj::field::mass>(),
+            std::as_const(g_).template span<grain_field::inertia>(),
+            opt_.gravity_m_s2};
+  }
+
   /// First half kick, drift (periodic wrap, largest displacement since the list build against
   /// half the skin) and the packed grain state of the contact loop, in one pass over the grains
   /// (the arithmetic of a kick then a drift, per grain).
   void kick_drift_pack(real h, real dt) {
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = g_.template span<position>();
-    const auto v = g_.template span<velocity>();
-    const auto w = g_.template span<grain_field::angular_velocity>();
-    const auto f = std::as_const(g_).template span<force>();
-    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
-    const auto tq = std::as_const(g_).template span<grain_field::torque>();
     const auto m = std::as_const(g_).template span<awj::field::mass>();
-    const auto I = std::as_const(g_).template span<grain_field::inertia>();
     const auto rad = std::as_const(g_).template span<awj::field::radius>();
-    const vec3 g = opt_.gravity_m_s2;
+    const half_kick kick = kicker();
     const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
     const std::array<bool, 3> per = opt_.box.periodic;
     const bool any = opt_.box.any();
@@ -562,8 +581,8 @@ class Solver {
     const minimum_image img = img_;
 #pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
     for (index_t i = 0; i < n; ++i) {
-      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
-      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      vec3 vi, wi;
+      kick(i, h, vi, wi);
       vec3 p = x[i] + dt * vi;
       if (any)
         for (int a = 0; a < 3; ++a)
@@ -571,8 +590,6 @@ class Solver {
             p[a] += p[a] < lo[a] ? L[a] : 0.0;
             p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
           }
-      v[i] = vi;
-      w[i] = wi;
       x[i] = p;
       pk[i] = {p, rad[i], vi, m[i], wi, 0};
       if (have_ref) {
@@ -588,21 +605,14 @@ class Solver {
   void kick_check(real h) {
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
-    const auto v = g_.template span<velocity>();
-    const auto w = g_.template span<grain_field::angular_velocity>();
-    const auto f = std::as_const(g_).template span<force>();
-    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
-    const auto tq = std::as_const(g_).template span<grain_field::torque>();
-    const auto m = std::as_const(g_).template span<awj::field::mass>();
-    const auto I = std::as_const(g_).template span<grain_field::inertia>();
-    const vec3 g = opt_.gravity_m_s2;
+    const half_kick kick = kicker();
+    const auto v = kick.v;
+    const auto w = kick.w;
     index_t bad = std::numeric_limits<index_t>::max();
 #pragma omp parallel for schedule(static) reduction(min : bad) if (n >= parallel_min_grains)
     for (index_t i = 0; i < n; ++i) {
-      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
-      const vec3 wi = w[i] + (h / I[i]) * tq[i];
-      v[i] = vi;
-      w[i] = wi;
+      vec3 vi, wi;
+      kick(i, h, vi, wi);
       // a sum is non-finite when a term is (Eigen's allFinite() is not inlined here); the rare
       // overflow of a sum of finite terms is then sorted out below by allFinite()
       if (!std::isfinite((x[i].sum() + vi.sum()) + wi.sum())) bad = std::min(bad, i);
