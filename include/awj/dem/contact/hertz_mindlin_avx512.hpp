@@ -284,9 +284,24 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       s2 = sub(s2, mul(sn, n2[u]));
       const __mmask8 turned = _mm512_cmp_pd_mask(mul(sn, sn), mul(tiny, before2), _CMP_GT_OQ);
       if (turned & on[u]) {
+        // the spring keeps its length: s *= sqrt(before2 / after2) = sqrt(1 + y), y = sn^2 / after2
+        // (before2 - after2 = sn^2 for a unit normal, to round-off). The normal turns little per
+        // step (y ~ 1e-10 on the bed of docs/performance.md), so for y <= 1e-7 the factor is
+        // 1 + y/2 - y^2/8 (truncation y^3/16 < 1e-22) with y from the 14-bit reciprocal and one
+        // Newton step (relative error ~2^-28, so an error ~4e-16 in the factor: round-off) instead
+        // of a division and a square root per batch; larger turns take the exact form.
         const __m512d after2 = add(add(mul(s0, s0), mul(s1, s1)), mul(s2, s2));
         const __mmask8 rescale = static_cast<__mmask8>(turned & on[u] & _mm512_cmp_pd_mask(after2, zero, _CMP_GT_OQ));
-        const __m512d sc = sqrt8(_mm512_div_pd(before2, _mm512_mask_mov_pd(one, rescale, after2)));
+        const __m512d a2 = _mm512_mask_mov_pd(one, rescale, after2);
+        const __m512d r0 = _mm512_maskz_rcp14_pd(0xFF, a2);
+        const __m512d r1 = mul(r0, _mm512_fnmadd_pd(a2, r0, _mm512_set1_pd(2.0)));
+        const __m512d y = mul(mul(sn, sn), r1);
+        // (0 <= y: a denormal after2 has an infinite reciprocal estimate, y = -inf or NaN: exact form)
+        const __mmask8 small = static_cast<__mmask8>(rescale & _mm512_cmp_pd_mask(y, _mm512_set1_pd(1e-7), _CMP_LE_OQ) &
+                                                     _mm512_cmp_pd_mask(y, zero, _CMP_GE_OQ));
+        __m512d sc = _mm512_fmadd_pd(y, _mm512_fnmadd_pd(y, _mm512_set1_pd(0.125), _mm512_set1_pd(0.5)), one);
+        const __mmask8 large = static_cast<__mmask8>(rescale & ~small);
+        if (large) sc = _mm512_mask_mov_pd(sc, large, sqrt8(_mm512_div_pd(before2, a2)));
         s0 = _mm512_mask_mul_pd(s0, rescale, s0, sc);
         s1 = _mm512_mask_mul_pd(s1, rescale, s1, sc);
         s2 = _mm512_mask_mul_pd(s2, rescale, s2, sc);
