@@ -316,18 +316,46 @@ class Solver {
 #endif
     const index_t blocks = (n + simd_block - 1) / simd_block;
     const index_t rtotal = roff[n];
+    const index_t* rlo = rlo_.data();
+    const index_t* rhi = rhi_.data();
+    done_.resize(static_cast<std::size_t>(n));
+    char* done = done_.data();
+    // the other side of grain j's contacts (those it is not the owner of), gathered in reverse-list
+    // order onto the owner side already in f[j], tq[j]
+    auto gather = [&](index_t j) {
+      const index_t b = roff[j], e = roff[j + 1];
+      if (b == e) return;
+      vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
+      for (index_t q = b; q < e; ++q) {
+        // the owners of far contacts (the previous plane of a bed) wrote them a while ago: fetch
+        // ahead (rk is read in order)
+        if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
+        const index_t k = rk[q];
+        fj -= out[k].force_N;
+        lj += out[k].lever;
+        if constexpr (rolling) tj -= cm_out[k];
+      }
+      f[j] = fj;
+      tq[j] = tj - pk[j].r * lj;
+    };
 #pragma omp parallel if (n >= parallel_min_grains)
     {
       if (!packed) {
 #pragma omp for schedule(static)
         for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
       }
-      if (simd) {
-        // the vector loop over the contacts of a block of grains (lanes filled across owners),
-        // then each owner's sums over its contacts in list order, and its walls
+      // Blocks of simd_block owners: their contacts (the vector loop, lanes filled across owners,
+      // then each owner's sums in list order; or the portable loop per owner), their walls, then
+      // the gather of the block's grains whose other sides all come from owners this thread has
+      // already done (from the start of its chunk to the end of this block): the outputs are
+      // still in cache. The others wait for the pass after the barrier. Each grain's sums are the
+      // same whichever pass takes it: the same bits with any thread count.
+      index_t first = -1;  // the first grain of this thread's chunk (static: one chunk in order)
 #pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-        for (index_t blk = 0; blk < blocks; ++blk) {
-          const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
+      for (index_t blk = 0; blk < blocks; ++blk) {
+        const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
+        if (first < 0) first = ib;
+        if (simd) {
 #if AWJ_DEM_AVX512
           if constexpr (simd_capable) bad = std::min(bad, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
 #endif
@@ -344,84 +372,74 @@ class Solver {
             tq[i] = ti;
             if (too_deep) bad = std::min(bad, i);
           }
+        } else {
+          for (index_t i = ib; i < ie; ++i) {
+            const packed_grain gi = pk[i];
+            const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
+            const real ri = gi.r, mi = gi.m;
+            vec3 fi = vec3::Zero(), ti = vec3::Zero();
+            bool too_deep = false;
+            for (index_t k = off[i]; k < off[i + 1]; ++k) {
+              const packed_grain& gj = pk[nb[k]];
+              vec3 d = xi - gj.x;
+              img.apply(d);
+              const real rj = gj.r, rs = ri + rj;
+              const real r2 = d.squaredNorm();
+              if (r2 >= rs * rs) {
+                touch[k] = 0;
+                out[k] = contact_out{};
+                if constexpr (rolling) cm_out[k] = vec3::Zero();
+                continue;
+              }
+              if (!touch[k]) {
+                hist[k] = contact_history{};
+                touch[k] = 1;
+              }
+              const real dist = std::sqrt(r2);
+              const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
+              const real overlap = rs - dist;
+              if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
+              const real mj = gj.m, ms = mi + mj;
+              const real inv = 1 / (rs * ms);  // one division for R* and m*
+              contact_state c{overlap,
+                              nrm,
+                              vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
+                              wi - gj.w,
+                              ri * rj * ms * inv,
+                              mi * mj * rs * inv,
+                              0,
+                              dt_s};
+              if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
+              const contact_force cf = law_.force(c, hist[k].law);
+              const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
+              fi += cf.force_N;
+              ti -= ri * lever;
+              out[k] = {cf.force_N, lever, {0, 0}};
+              if constexpr (rolling) {
+                const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
+                ti += m;
+                cm_out[k] = m;
+              }
+            }
+            if (walls) {
+              const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
+              impacts += nimp;
+            }
+            f[i] = fi;
+            tq[i] = ti;
+            if (too_deep) bad = std::min(bad, i);
+          }
         }
-      } else {
-#pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-        for (index_t i = 0; i < n; ++i) {
-          const packed_grain gi = pk[i];
-          const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
-          const real ri = gi.r, mi = gi.m;
-          vec3 fi = vec3::Zero(), ti = vec3::Zero();
-          bool too_deep = false;
-          for (index_t k = off[i]; k < off[i + 1]; ++k) {
-            const packed_grain& gj = pk[nb[k]];
-            vec3 d = xi - gj.x;
-            img.apply(d);
-            const real rj = gj.r, rs = ri + rj;
-            const real r2 = d.squaredNorm();
-            if (r2 >= rs * rs) {
-              touch[k] = 0;
-              out[k] = contact_out{};
-              if constexpr (rolling) cm_out[k] = vec3::Zero();
-              continue;
-            }
-            if (!touch[k]) {
-              hist[k] = contact_history{};
-              touch[k] = 1;
-            }
-            const real dist = std::sqrt(r2);
-            const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
-            const real overlap = rs - dist;
-            if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
-            const real mj = gj.m, ms = mi + mj;
-            const real inv = 1 / (rs * ms);  // one division for R* and m*
-            contact_state c{overlap,
-                            nrm,
-                            vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
-                            wi - gj.w,
-                            ri * rj * ms * inv,
-                            mi * mj * rs * inv,
-                            0,
-                            dt_s};
-            if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
-            const contact_force cf = law_.force(c, hist[k].law);
-            const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
-            fi += cf.force_N;
-            ti -= ri * lever;
-            out[k] = {cf.force_N, lever, {0, 0}};
-            if constexpr (rolling) {
-              const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
-              ti += m;
-              cm_out[k] = m;
-            }
-          }
-          if (walls) {
-            const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
-            impacts += nimp;
-          }
-          f[i] = fi;
-          tq[i] = ti;
-          if (too_deep) bad = std::min(bad, i);
+        for (index_t j = ib; j < ie; ++j) {
+          const bool ready = rlo[j] >= first && rhi[j] < ie;
+          done[j] = ready ? 1 : 0;
+          if (ready) gather(j);
         }
       }
-      // the other side of each contact, gathered per grain in reverse-list order
-#pragma omp for schedule(static)
-      for (index_t j = 0; j < n; ++j) {
-        const index_t b = roff[j], e = roff[j + 1];
-        if (b == e) continue;
-        vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
-        for (index_t q = b; q < e; ++q) {
-          // the owners of far contacts (the previous plane of a bed) wrote them long ago: fetch
-          // ahead (rk is read in order)
-          if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
-          const index_t k = rk[q];
-          fj -= out[k].force_N;
-          lj += out[k].lever;
-          if constexpr (rolling) tj -= cm_out[k];
-        }
-        f[j] = fj;
-        tq[j] = tj - pk[j].r * lj;
-      }
+      // the grains with an owner outside the chunk (another thread's, or a later block)
+#pragma omp for schedule(dynamic, 1024)
+      for (index_t j = 0; j < n; ++j)
+        if (!done[j]) gather(j);
     }
     if (bad != std::numeric_limits<index_t>::max()) throw_overlap(bad);
     if (impacts > 0) collect_impacts();
@@ -763,6 +781,15 @@ class Solver {
         rown_[q] = static_cast<index_t>(i);
         hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
       }
+    // per grain, the lowest and highest owner of the contacts it is the other side of (the fused
+    // gather in evaluate_forces; none: n and -1)
+    rlo_.assign(n, static_cast<index_t>(n));
+    rhi_.assign(n, -1);
+    for (std::size_t j = 0; j < n; ++j)
+      for (index_t q = roff_[j]; q < roff_[j + 1]; ++q) {
+        rlo_[j] = std::min(rlo_[j], rown_[static_cast<std::size_t>(q)]);
+        rhi_[j] = std::max(rhi_[j], rown_[static_cast<std::size_t>(q)]);
+      }
     cout_.resize(p);
     if constexpr (!std::is_same_v<Rolling, NoRolling>) croll_.resize(p);
   }
@@ -892,6 +919,8 @@ class Solver {
   std::vector<index_t> hoff_, hnb_;            // half lists (owner = lower id)
   std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
   std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
+  std::vector<index_t> rlo_, rhi_;             // per grain: lowest and highest owner in its reverse list
+  std::vector<char> done_;                     // per grain: its other sides gathered in the fused pass
   std::vector<packed_grain> packed_;
   std::vector<contact_out> cout_;
   std::vector<vec3> croll_;  // per contact: rolling torque on the owner
