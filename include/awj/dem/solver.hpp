@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -289,9 +290,9 @@ class Solver {
     }
     packed_grain* pk = packed_.data();
     const index_t* off = hoff_.data();
-    const index_t* nb = hnb_.data();
+    const std::int32_t* nb = nb32_.data();
     const index_t* roff = roff_.data();
-    const index_t* rk = rk_.data();
+    const std::int32_t* rk = rk_.data();
     contact_history* hist = hist_.data();
     char* touch = touching_.data();
     contact_out* out = cout_.data();
@@ -770,16 +771,22 @@ class Solver {
     roff_.assign(n + 1, 0);
     for (std::size_t k = 0; k < p; ++k) ++roff_[static_cast<std::size_t>(hnb_[k]) + 1];
     for (std::size_t i = 0; i < n; ++i) roff_[i + 1] += roff_[i];
+    // the per-step loops read 32-bit indices (a twelfth less memory traffic per contact)
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+        p > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw invalid_argument("grain count or grain-grain list entries", std::max(n, p), "[0, 2^31 - 1] (32-bit contact indices)");
     rk_.resize(p);
     rown_.resize(p);
     hown_.resize(p);
+    nb32_.resize(p);
+    for (std::size_t k = 0; k < p; ++k) nb32_[k] = static_cast<std::int32_t>(hnb_[k]);
     rfill_.assign(roff_.begin(), roff_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       for (index_t k = hoff_[i]; k < hoff_[i + 1]; ++k) {
         const std::size_t q = static_cast<std::size_t>(rfill_[static_cast<std::size_t>(hnb_[static_cast<std::size_t>(k)])]++);
-        rk_[q] = k;
+        rk_[q] = static_cast<std::int32_t>(k);
         rown_[q] = static_cast<index_t>(i);
-        hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
+        hown_[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
       }
     // per grain, the lowest and highest owner of the contacts it is the other side of (the fused
     // gather in evaluate_forces; none: n and -1)
@@ -917,8 +924,12 @@ class Solver {
   Search search_;
   neighbour::CSR lists_;                       // full lists from the search (scratch)
   std::vector<index_t> hoff_, hnb_;            // half lists (owner = lower id)
-  std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
-  std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
+  std::vector<index_t> roff_, rown_, rfill_;   // reverse lists: offsets, owner per entry
+  std::vector<std::int32_t> rk_;               // reverse lists: contact index per entry
+  // 32-bit copies read by the contact loop and the gather every step (hnb_ stays 64-bit: the
+  // checkpoint format and the rebuild's history transfer)
+  std::vector<std::int32_t> nb32_;             // the half lists' neighbours
+  std::vector<std::int32_t> hown_;             // owner of each half-list contact (the vector loop)
   std::vector<index_t> rlo_, rhi_;             // per grain: lowest and highest owner in its reverse list
   std::vector<char> done_;                     // per grain: its other sides gathered in the fused pass
   std::vector<packed_grain> packed_;
@@ -1014,6 +1025,9 @@ class Solver {
     for (index_t j : lists.indices)
       if (j < 0 || static_cast<std::size_t>(j) >= ids.size()) throw bad("neighbour index out of range");
     if (hist.size() != lists.indices.size() || touch.size() != lists.indices.size()) throw bad("contact histories do not match the lists");
+    if (lists.indices.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+        ids.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw bad("more than 2^31 - 1 grains or list entries (32-bit contact indices)");
     if (!(flags & 1) && (ids.size() != g.size() || xref.size() != g.size())) throw bad("clean lists do not match the grain count");
     if (walls.size() != per_wall * static_cast<std::size_t>(wall_count_)) throw bad("wall motion and pose records do not match the walls");
     for (real v : walls)

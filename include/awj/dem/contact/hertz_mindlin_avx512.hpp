@@ -22,6 +22,7 @@
 // stored as three 8-double vectors and (de)interleaved with two-source permutes.
 #pragma once
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -41,8 +42,8 @@ namespace awj::dem::detail {
 /// Inputs of the vector contact loop (pointers into the solver's arrays).
 struct hm_batch_input {
   const double* packed;    ///< 12 doubles per grain: x(3), r, v(3), m, w(3), pad
-  const index_t* nb;       ///< half-list neighbours
-  const index_t* own;      ///< owner (grain index) of each half-list contact
+  const std::int32_t* nb;  ///< half-list neighbours (32-bit copies of the solver's lists)
+  const std::int32_t* own; ///< owner (grain index) of each half-list contact
   double* hist;            ///< tangential spring, 3 doubles per contact
   char* touch;             ///< 1 while the contact is closed
   double* out;             ///< per contact, 8 doubles (one 64-byte line): force on the owner, n x F, 0, 0
@@ -129,20 +130,22 @@ AWJ_DEM_AVX512_TARGET inline void store_aos3(double* p, int cnt, __m512d x, __m5
 struct grains8 {
   __m512d x0, x1, x2, r, v0, v1, v2, m, w0, w1, w2;
 };
-AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::int64_t* g) noexcept {
-  const __m512d A0 = _mm512_loadu_pd(P + 12 * g[0]), A1 = _mm512_loadu_pd(P + 12 * g[1]);
-  const __m512d A2 = _mm512_loadu_pd(P + 12 * g[2]), A3 = _mm512_loadu_pd(P + 12 * g[3]);
-  const __m512d A4 = _mm512_loadu_pd(P + 12 * g[4]), A5 = _mm512_loadu_pd(P + 12 * g[5]);
-  const __m512d A6 = _mm512_loadu_pd(P + 12 * g[6]), A7 = _mm512_loadu_pd(P + 12 * g[7]);
+AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::int32_t* g) noexcept {
+  const double* R[8];  // the eight records (64-bit offsets: 12 * g overflows 32 bits above 178 M grains)
+  for (int q = 0; q < 8; ++q) R[q] = P + 12 * static_cast<std::ptrdiff_t>(g[q]);
+  const __m512d A0 = _mm512_loadu_pd(R[0]), A1 = _mm512_loadu_pd(R[1]);
+  const __m512d A2 = _mm512_loadu_pd(R[2]), A3 = _mm512_loadu_pd(R[3]);
+  const __m512d A4 = _mm512_loadu_pd(R[4]), A5 = _mm512_loadu_pd(R[5]);
+  const __m512d A6 = _mm512_loadu_pd(R[6]), A7 = _mm512_loadu_pd(R[7]);
   __m512d c[8];
   transpose8(A0, A1, A2, A3, A4, A5, A6, A7, c);
   grains8 o;
   o.x0 = c[0], o.x1 = c[1], o.x2 = c[2], o.r = c[3], o.v0 = c[4], o.v1 = c[5], o.v2 = c[6], o.m = c[7];
   // w: fields 8..10, four doubles per record (w and the pad)
-  const __m512d B04 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[0] + 8)), _mm256_loadu_pd(P + 12 * g[4] + 8), 1);
-  const __m512d B15 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[1] + 8)), _mm256_loadu_pd(P + 12 * g[5] + 8), 1);
-  const __m512d B26 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[2] + 8)), _mm256_loadu_pd(P + 12 * g[6] + 8), 1);
-  const __m512d B37 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(P + 12 * g[3] + 8)), _mm256_loadu_pd(P + 12 * g[7] + 8), 1);
+  const __m512d B04 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(R[0] + 8)), _mm256_loadu_pd(R[4] + 8), 1);
+  const __m512d B15 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(R[1] + 8)), _mm256_loadu_pd(R[5] + 8), 1);
+  const __m512d B26 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(R[2] + 8)), _mm256_loadu_pd(R[6] + 8), 1);
+  const __m512d B37 = _mm512_maskz_insertf64x4(0xFF, _mm512_castpd256_pd512(_mm256_loadu_pd(R[3] + 8)), _mm256_loadu_pd(R[7] + 8), 1);
   const __m512d lo1 = _mm512_maskz_unpacklo_pd(0xFF, B04, B15), hi1 = _mm512_maskz_unpackhi_pd(0xFF, B04, B15);
   const __m512d lo2 = _mm512_maskz_unpacklo_pd(0xFF, B26, B37), hi2 = _mm512_maskz_unpackhi_pd(0xFF, B26, B37);
   alignas(64) static constexpr std::int64_t even[8] = {0, 1, 8, 9, 4, 5, 12, 13}, odd[8] = {2, 3, 10, 11, 6, 7, 14, 15};
@@ -178,7 +181,6 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
   for (index_t k0 = b; k0 < e; k0 += 8 * U) {
     int cnt[U];
     __mmask8 m[U], on[U], was[U];
-    __m512i ov[U];
     __m512d d0[U], d1[U], d2[U], ri[U], rj[U], mi[U], mj[U], vi0[U], vi1[U], vi2[U], vj0[U], vj1[U], vj2[U];
     __m512d wi0[U], wi1[U], wi2[U], wj0[U], wj1[U], wj2[U], r2[U], rs[U];
     // loads: both grains' state of every lane (the owner's is in L1: its contacts are adjacent)
@@ -186,12 +188,18 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       const index_t k = k0 + 8 * u;
       cnt[u] = static_cast<int>(std::clamp<index_t>(e - k, 0, 8));
       m[u] = static_cast<__mmask8>(cnt[u] == 8 ? 0xFF : (1u << cnt[u]) - 1);
-      ov[u] = _mm512_maskz_loadu_epi64(m[u], in.own + k);
       // record indices of the eight lanes; lanes past the end repeat a valid one (masked below)
-      alignas(64) std::int64_t gj[8], gi[8];
-      for (int q = 0; q < 8; ++q) {
-        gj[q] = q < cnt[u] ? in.nb[k + q] : q > 0 ? gj[0] : 0;  // an empty batch reads grain 0
-        gi[q] = q < cnt[u] ? in.own[k + q] : q > 0 ? gi[0] : 0;
+      // (a full batch reads the lists in place)
+      std::int32_t pj[8], pi[8];
+      const std::int32_t* gj = in.nb + k;
+      const std::int32_t* gi = in.own + k;
+      if (cnt[u] < 8) {
+        for (int q = 0; q < 8; ++q) {
+          pj[q] = q < cnt[u] ? in.nb[k + q] : q > 0 ? pj[0] : 0;  // an empty batch reads grain 0
+          pi[q] = q < cnt[u] ? in.own[k + q] : q > 0 ? pi[0] : 0;
+        }
+        gj = pj;
+        gi = pi;
       }
       const grains8 J = load_grains8(P, gj), I = load_grains8(P, gi);
       d0[u] = sub(I.x0, J.x0);
@@ -239,11 +247,10 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       n2[u] = _mm512_mask_mov_pd(mul(d2[u], invd), same, zero);
       const __m512d overlap = sub(rs[u], dist);
       const __mmask8 deep = static_cast<__mmask8>(on[u] & _mm512_cmp_pd_mask(overlap, mul(frac, min8(ri[u], rj[u])), _CMP_GT_OQ));
-      if (deep) {  // rare: the lowest owner of a deep lane, scalar
-        alignas(64) std::int64_t o[8];
-        _mm512_store_si512(o, ov[u]);
+      if (deep) {  // rare: the lowest owner of a deep lane, scalar (deep lanes are below cnt)
+        const index_t k = k0 + 8 * u;
         for (int q = 0; q < 8; ++q)
-          if ((deep >> q) & 1) bad = std::min<index_t>(bad, o[q]);
+          if ((deep >> q) & 1) bad = std::min<index_t>(bad, in.own[k + q]);
       }
       const __m512d ms = add(mi[u], mj[u]);
       const __m512d inv = _mm512_div_pd(one, mul(rs[u], ms));
