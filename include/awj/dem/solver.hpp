@@ -310,7 +310,7 @@ class Solver {
     if constexpr (simd_capable) {
       batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch,
                reinterpret_cast<double*>(out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
-               dt_s, max_frac, law_.kernel()};
+               static_cast<index_t>(hnb_.size()), dt_s, max_frac, law_.kernel()};
     }
 #else
     constexpr bool simd = false;

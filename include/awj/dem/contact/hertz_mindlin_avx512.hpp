@@ -49,6 +49,7 @@ struct hm_batch_input {
   double* out;             ///< per contact, 8 doubles (one 64-byte line): force on the owner, n x F, 0, 0
   double half[3];          ///< minimum image: half box lengths (infinite on open axes)
   double length[3];
+  index_t contacts;        ///< entries of the half lists (the prefetch stays inside them)
   double dt;
   double max_frac;         ///< overlap / min radius above this is too deep
   HertzMindlin::kernel_constants law;
@@ -280,9 +281,11 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       // the springs of the batch eight ahead (3 lines): the profile (perf, one thread) put a sixth
       // of the loop's samples on the spring load, a stream the hardware prefetcher did not keep
       // ahead of (measured: 15.1-17.0 -> 13.4-13.7 ms CPU per step of the bed, docs/performance.md)
-      __builtin_prefetch(in.hist + 3 * (k + 64));
-      __builtin_prefetch(in.hist + 3 * (k + 64) + 8);
-      __builtin_prefetch(in.hist + 3 * (k + 64) + 16);
+      if (k + 72 <= in.contacts) {
+        __builtin_prefetch(in.hist + 3 * (k + 64));
+        __builtin_prefetch(in.hist + 3 * (k + 64) + 8);
+        __builtin_prefetch(in.hist + 3 * (k + 64) + 16);
+      }
       const __mmask8 fresh = static_cast<__mmask8>(on[u] & ~was[u]);
       __m512d s0, s1, s2;
       load_aos3(in.hist + 3 * k, cnt[u], s0, s1, s2);
