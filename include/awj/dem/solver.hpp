@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -289,9 +290,9 @@ class Solver {
     }
     packed_grain* pk = packed_.data();
     const index_t* off = hoff_.data();
-    const index_t* nb = hnb_.data();
+    const std::int32_t* nb = nb32_.data();
     const index_t* roff = roff_.data();
-    const index_t* rk = rk_.data();
+    const std::int32_t* rk = rk_.data();
     contact_history* hist = hist_.data();
     char* touch = touching_.data();
     contact_out* out = cout_.data();
@@ -309,25 +310,53 @@ class Solver {
     if constexpr (simd_capable) {
       batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch,
                reinterpret_cast<double*>(out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
-               dt_s, max_frac, law_.kernel()};
+               static_cast<index_t>(hnb_.size()), dt_s, max_frac, law_.kernel()};
     }
 #else
     constexpr bool simd = false;
 #endif
     const index_t blocks = (n + simd_block - 1) / simd_block;
     const index_t rtotal = roff[n];
+    const index_t* rlo = rlo_.data();
+    const index_t* rhi = rhi_.data();
+    done_.resize(static_cast<std::size_t>(n));
+    char* done = done_.data();
+    // the other side of grain j's contacts (those it is not the owner of), gathered in reverse-list
+    // order onto the owner side already in f[j], tq[j]
+    auto gather = [&](index_t j) {
+      const index_t b = roff[j], e = roff[j + 1];
+      if (b == e) return;
+      vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
+      for (index_t q = b; q < e; ++q) {
+        // the owners of far contacts (the previous plane of a bed) wrote them a while ago: fetch
+        // ahead (rk is read in order)
+        if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
+        const index_t k = rk[q];
+        fj -= out[k].force_N;
+        lj += out[k].lever;
+        if constexpr (rolling) tj -= cm_out[k];
+      }
+      f[j] = fj;
+      tq[j] = tj - pk[j].r * lj;
+    };
 #pragma omp parallel if (n >= parallel_min_grains)
     {
       if (!packed) {
 #pragma omp for schedule(static)
         for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
       }
-      if (simd) {
-        // the vector loop over the contacts of a block of grains (lanes filled across owners),
-        // then each owner's sums over its contacts in list order, and its walls
+      // Blocks of simd_block owners: their contacts (the vector loop, lanes filled across owners,
+      // then each owner's sums in list order; or the portable loop per owner), their walls, then
+      // the gather of the block's grains whose other sides all come from owners this thread has
+      // already done (from the start of its chunk to the end of this block): the outputs are
+      // still in cache. The others wait for the pass after the barrier. Each grain's sums are the
+      // same whichever pass takes it: the same bits with any thread count.
+      index_t first = -1;  // the first grain of this thread's chunk (static: one chunk in order)
 #pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-        for (index_t blk = 0; blk < blocks; ++blk) {
-          const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
+      for (index_t blk = 0; blk < blocks; ++blk) {
+        const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
+        if (first < 0) first = ib;
+        if (simd) {
 #if AWJ_DEM_AVX512
           if constexpr (simd_capable) bad = std::min(bad, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
 #endif
@@ -344,84 +373,74 @@ class Solver {
             tq[i] = ti;
             if (too_deep) bad = std::min(bad, i);
           }
+        } else {
+          for (index_t i = ib; i < ie; ++i) {
+            const packed_grain gi = pk[i];
+            const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
+            const real ri = gi.r, mi = gi.m;
+            vec3 fi = vec3::Zero(), ti = vec3::Zero();
+            bool too_deep = false;
+            for (index_t k = off[i]; k < off[i + 1]; ++k) {
+              const packed_grain& gj = pk[nb[k]];
+              vec3 d = xi - gj.x;
+              img.apply(d);
+              const real rj = gj.r, rs = ri + rj;
+              const real r2 = d.squaredNorm();
+              if (r2 >= rs * rs) {
+                touch[k] = 0;
+                out[k] = contact_out{};
+                if constexpr (rolling) cm_out[k] = vec3::Zero();
+                continue;
+              }
+              if (!touch[k]) {
+                hist[k] = contact_history{};
+                touch[k] = 1;
+              }
+              const real dist = std::sqrt(r2);
+              const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
+              const real overlap = rs - dist;
+              if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
+              const real mj = gj.m, ms = mi + mj;
+              const real inv = 1 / (rs * ms);  // one division for R* and m*
+              contact_state c{overlap,
+                              nrm,
+                              vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
+                              wi - gj.w,
+                              ri * rj * ms * inv,
+                              mi * mj * rs * inv,
+                              0,
+                              dt_s};
+              if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
+              const contact_force cf = law_.force(c, hist[k].law);
+              const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
+              fi += cf.force_N;
+              ti -= ri * lever;
+              out[k] = {cf.force_N, lever, {0, 0}};
+              if constexpr (rolling) {
+                const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
+                ti += m;
+                cm_out[k] = m;
+              }
+            }
+            if (walls) {
+              const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
+              impacts += nimp;
+            }
+            f[i] = fi;
+            tq[i] = ti;
+            if (too_deep) bad = std::min(bad, i);
+          }
         }
-      } else {
-#pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-        for (index_t i = 0; i < n; ++i) {
-          const packed_grain gi = pk[i];
-          const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
-          const real ri = gi.r, mi = gi.m;
-          vec3 fi = vec3::Zero(), ti = vec3::Zero();
-          bool too_deep = false;
-          for (index_t k = off[i]; k < off[i + 1]; ++k) {
-            const packed_grain& gj = pk[nb[k]];
-            vec3 d = xi - gj.x;
-            img.apply(d);
-            const real rj = gj.r, rs = ri + rj;
-            const real r2 = d.squaredNorm();
-            if (r2 >= rs * rs) {
-              touch[k] = 0;
-              out[k] = contact_out{};
-              if constexpr (rolling) cm_out[k] = vec3::Zero();
-              continue;
-            }
-            if (!touch[k]) {
-              hist[k] = contact_history{};
-              touch[k] = 1;
-            }
-            const real dist = std::sqrt(r2);
-            const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
-            const real overlap = rs - dist;
-            if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
-            const real mj = gj.m, ms = mi + mj;
-            const real inv = 1 / (rs * ms);  // one division for R* and m*
-            contact_state c{overlap,
-                            nrm,
-                            vi - gj.v - (ri * wi + rj * gj.w).cross(nrm),
-                            wi - gj.w,
-                            ri * rj * ms * inv,
-                            mi * mj * rs * inv,
-                            0,
-                            dt_s};
-            if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
-            const contact_force cf = law_.force(c, hist[k].law);
-            const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
-            fi += cf.force_N;
-            ti -= ri * lever;
-            out[k] = {cf.force_N, lever, {0, 0}};
-            if constexpr (rolling) {
-              const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
-              ti += m;
-              cm_out[k] = m;
-            }
-          }
-          if (walls) {
-            const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
-            impacts += nimp;
-          }
-          f[i] = fi;
-          tq[i] = ti;
-          if (too_deep) bad = std::min(bad, i);
+        for (index_t j = ib; j < ie; ++j) {
+          const bool ready = rlo[j] >= first && rhi[j] < ie;
+          done[j] = ready ? 1 : 0;
+          if (ready) gather(j);
         }
       }
-      // the other side of each contact, gathered per grain in reverse-list order
-#pragma omp for schedule(static)
-      for (index_t j = 0; j < n; ++j) {
-        const index_t b = roff[j], e = roff[j + 1];
-        if (b == e) continue;
-        vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
-        for (index_t q = b; q < e; ++q) {
-          // the owners of far contacts (the previous plane of a bed) wrote them long ago: fetch
-          // ahead (rk is read in order)
-          if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
-          const index_t k = rk[q];
-          fj -= out[k].force_N;
-          lj += out[k].lever;
-          if constexpr (rolling) tj -= cm_out[k];
-        }
-        f[j] = fj;
-        tq[j] = tj - pk[j].r * lj;
-      }
+      // the grains with an owner outside the chunk (another thread's, or a later block)
+#pragma omp for schedule(dynamic, 1024)
+      for (index_t j = 0; j < n; ++j)
+        if (!done[j]) gather(j);
     }
     if (bad != std::numeric_limits<index_t>::max()) throw_overlap(bad);
     if (impacts > 0) collect_impacts();
@@ -536,21 +555,40 @@ class Solver {
     return p;
   }
 
+  /// A half kick of one grain over h (velocity from the contact and external forces and gravity,
+  /// spin from the torque), written back: the arithmetic both half kicks of a step share.
+  struct half_kick {
+    std::span<vec3> v, w;
+    std::span<const vec3> f, fe, tq;
+    std::span<const real> m, I;
+    vec3 g;
+    AWJ_DEM_INLINE void operator()(index_t i, real h, vec3& vi, vec3& wi) const noexcept {
+      vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
+      wi = w[i] + (h / I[i]) * tq[i];
+      v[i] = vi;
+      w[i] = wi;
+    }
+  };
+  half_kick kicker() noexcept {
+    return {g_.template span<velocity>(),
+            g_.template span<grain_field::angular_velocity>(),
+            std::as_const(g_).template span<force>(),
+            std::as_const(g_).template span<grain_field::external_force>(),
+            std::as_const(g_).template span<grain_field::torque>(),
+            std::as_const(g_).template span<awj::field::mass>(),
+            std::as_const(g_).template span<grain_field::inertia>(),
+            opt_.gravity_m_s2};
+  }
+
   /// First half kick, drift (periodic wrap, largest displacement since the list build against
   /// half the skin) and the packed grain state of the contact loop, in one pass over the grains
   /// (the arithmetic of a kick then a drift, per grain).
   void kick_drift_pack(real h, real dt) {
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = g_.template span<position>();
-    const auto v = g_.template span<velocity>();
-    const auto w = g_.template span<grain_field::angular_velocity>();
-    const auto f = std::as_const(g_).template span<force>();
-    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
-    const auto tq = std::as_const(g_).template span<grain_field::torque>();
     const auto m = std::as_const(g_).template span<awj::field::mass>();
-    const auto I = std::as_const(g_).template span<grain_field::inertia>();
     const auto rad = std::as_const(g_).template span<awj::field::radius>();
-    const vec3 g = opt_.gravity_m_s2;
+    const half_kick kick = kicker();
     const vec3 lo = opt_.box.lo_m, hi = opt_.box.hi_m, L = img_.length;
     const std::array<bool, 3> per = opt_.box.periodic;
     const bool any = opt_.box.any();
@@ -562,8 +600,8 @@ class Solver {
     const minimum_image img = img_;
 #pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= parallel_min_grains)
     for (index_t i = 0; i < n; ++i) {
-      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
-      const vec3 wi = w[i] + (h / I[i]) * tq[i];
+      vec3 vi, wi;
+      kick(i, h, vi, wi);
       vec3 p = x[i] + dt * vi;
       if (any)
         for (int a = 0; a < 3; ++a)
@@ -571,8 +609,6 @@ class Solver {
             p[a] += p[a] < lo[a] ? L[a] : 0.0;
             p[a] -= p[a] >= hi[a] ? L[a] : 0.0;
           }
-      v[i] = vi;
-      w[i] = wi;
       x[i] = p;
       pk[i] = {p, rad[i], vi, m[i], wi, 0};
       if (have_ref) {
@@ -588,21 +624,14 @@ class Solver {
   void kick_check(real h) {
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
-    const auto v = g_.template span<velocity>();
-    const auto w = g_.template span<grain_field::angular_velocity>();
-    const auto f = std::as_const(g_).template span<force>();
-    const auto fe = std::as_const(g_).template span<grain_field::external_force>();
-    const auto tq = std::as_const(g_).template span<grain_field::torque>();
-    const auto m = std::as_const(g_).template span<awj::field::mass>();
-    const auto I = std::as_const(g_).template span<grain_field::inertia>();
-    const vec3 g = opt_.gravity_m_s2;
+    const half_kick kick = kicker();
+    const auto v = kick.v;
+    const auto w = kick.w;
     index_t bad = std::numeric_limits<index_t>::max();
 #pragma omp parallel for schedule(static) reduction(min : bad) if (n >= parallel_min_grains)
     for (index_t i = 0; i < n; ++i) {
-      const vec3 vi = v[i] + h * ((f[i] + fe[i]) / m[i] + g);
-      const vec3 wi = w[i] + (h / I[i]) * tq[i];
-      v[i] = vi;
-      w[i] = wi;
+      vec3 vi, wi;
+      kick(i, h, vi, wi);
       // a sum is non-finite when a term is (Eigen's allFinite() is not inlined here); the rare
       // overflow of a sum of finite terms is then sorted out below by allFinite()
       if (!std::isfinite((x[i].sum() + vi.sum()) + wi.sum())) bad = std::min(bad, i);
@@ -742,16 +771,31 @@ class Solver {
     roff_.assign(n + 1, 0);
     for (std::size_t k = 0; k < p; ++k) ++roff_[static_cast<std::size_t>(hnb_[k]) + 1];
     for (std::size_t i = 0; i < n; ++i) roff_[i + 1] += roff_[i];
+    // the per-step loops read 32-bit indices (a twelfth less memory traffic per contact)
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+        p > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw invalid_argument("grain count or grain-grain list entries", std::max(n, p), "[0, 2^31 - 1] (32-bit contact indices)");
     rk_.resize(p);
     rown_.resize(p);
     hown_.resize(p);
+    nb32_.resize(p);
+    for (std::size_t k = 0; k < p; ++k) nb32_[k] = static_cast<std::int32_t>(hnb_[k]);
     rfill_.assign(roff_.begin(), roff_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       for (index_t k = hoff_[i]; k < hoff_[i + 1]; ++k) {
         const std::size_t q = static_cast<std::size_t>(rfill_[static_cast<std::size_t>(hnb_[static_cast<std::size_t>(k)])]++);
-        rk_[q] = k;
+        rk_[q] = static_cast<std::int32_t>(k);
         rown_[q] = static_cast<index_t>(i);
-        hown_[static_cast<std::size_t>(k)] = static_cast<index_t>(i);
+        hown_[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
+      }
+    // per grain, the lowest and highest owner of the contacts it is the other side of (the fused
+    // gather in evaluate_forces; none: n and -1)
+    rlo_.assign(n, static_cast<index_t>(n));
+    rhi_.assign(n, -1);
+    for (std::size_t j = 0; j < n; ++j)
+      for (index_t q = roff_[j]; q < roff_[j + 1]; ++q) {
+        rlo_[j] = std::min(rlo_[j], rown_[static_cast<std::size_t>(q)]);
+        rhi_[j] = std::max(rhi_[j], rown_[static_cast<std::size_t>(q)]);
       }
     cout_.resize(p);
     if constexpr (!std::is_same_v<Rolling, NoRolling>) croll_.resize(p);
@@ -880,8 +924,14 @@ class Solver {
   Search search_;
   neighbour::CSR lists_;                       // full lists from the search (scratch)
   std::vector<index_t> hoff_, hnb_;            // half lists (owner = lower id)
-  std::vector<index_t> roff_, rk_, rown_, rfill_;  // reverse lists: contact index and owner per entry
-  std::vector<index_t> hown_;                  // owner of each half-list contact (the vector loop)
+  std::vector<index_t> roff_, rown_, rfill_;   // reverse lists: offsets, owner per entry
+  std::vector<std::int32_t> rk_;               // reverse lists: contact index per entry
+  // 32-bit copies read by the contact loop and the gather every step (hnb_ stays 64-bit: the
+  // checkpoint format and the rebuild's history transfer)
+  std::vector<std::int32_t> nb32_;             // the half lists' neighbours
+  std::vector<std::int32_t> hown_;             // owner of each half-list contact (the vector loop)
+  std::vector<index_t> rlo_, rhi_;             // per grain: lowest and highest owner in its reverse list
+  std::vector<char> done_;                     // per grain: its other sides gathered in the fused pass
   std::vector<packed_grain> packed_;
   std::vector<contact_out> cout_;
   std::vector<vec3> croll_;  // per contact: rolling torque on the owner
@@ -975,6 +1025,9 @@ class Solver {
     for (index_t j : lists.indices)
       if (j < 0 || static_cast<std::size_t>(j) >= ids.size()) throw bad("neighbour index out of range");
     if (hist.size() != lists.indices.size() || touch.size() != lists.indices.size()) throw bad("contact histories do not match the lists");
+    if (lists.indices.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+        ids.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw bad("more than 2^31 - 1 grains or list entries (32-bit contact indices)");
     if (!(flags & 1) && (ids.size() != g.size() || xref.size() != g.size())) throw bad("clean lists do not match the grain count");
     if (walls.size() != per_wall * static_cast<std::size_t>(wall_count_)) throw bad("wall motion and pose records do not match the walls");
     for (real v : walls)
