@@ -54,16 +54,21 @@ int main(int argc, char** argv) try {
                           {"auto", "outer", "junction"});
   c.dx_um = args.number("--dx-um", 55.0, "two-way: SPH particle spacing (6 across the 0.33 mm jet at 55)", 20.0, 200.0);
   c.window_mm = args.number("--window-mm", 3.0, "two-way: how far the SPH window reaches into the focusing tube", 0.5, 76.0);
-  c.spinup_us = args.number("--spinup-us", 400.0, "two-way: one-way spin-up before the SPH window (grains cross the chamber)", 0.0, 1e5);
-  // 100 us: measured stable with the cone walls and the penalty coupling, 362 s of CPU in all
-  // (docs/validation.md, nozzle section; the session-2 window, drag and no cone walls, broke at 55 us)
-  c.two_way_us = args.number("--two-way-us", 100.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
+  // 700 us: from about 700 us on, grains reach the jet at a steady rate (10-14 per 100 us in the
+  // one-way spin-up, docs/validation.md), so the window opens on a steady grain stream
+  c.spinup_us = args.number("--spinup-us", 700.0, "two-way: one-way spin-up before the SPH window (the grain stream reaches the jet)", 0.0, 1e5);
+  // 250 us: the window that keeps the default run inside the 10-minute budget (CPU time per us of
+  // window with grains in the jet measured in docs/validation.md, nozzle section: 350 us took
+  // 687 s of CPU in all)
+  c.two_way_us = args.number("--two-way-us", 250.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 300.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
   c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});
   c.two_way_walls = args.text("--two-way-walls", "cone-tube", "two-way: SPH wall particles on the cone and the window's tube, the tube only, or none",
                               {"cone-tube", "tube", "none"});
-  c.wall_radius_mm = args.number("--two-way-radius-mm", 0.0, "two-way: radius of the SPH domain (cone walls inside it, water beyond it removed); 0: the chamber's", 0.0, 50.0);
+  c.wall_radius_mm = args.number("--two-way-radius-mm", 1.0, "two-way: radius of the SPH domain (cone walls inside it, water beyond it removed); 0: the chamber's", 0.0, 50.0);
+  c.sph_skin = args.number("--two-way-skin", 0.3, "two-way: Verlet skin of the SPH neighbour lists, as a fraction of the kernel support (0: rebuilt every step)", 0.0, 1.0);
+  c.inflow_mm = args.number("--two-way-inflow-mm", 5.0, "two-way: where the SPH water enters, mm from the orifice entrance (at most the chamber roof at 1 mm: the roof)", 0.0, 14.0);
   c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at the junction at 30 m/s, 400 us");
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.out = args.text("--out", "out/nozzle_mixing", "output folder");

@@ -34,10 +34,11 @@ struct nozzle_case {
   bool plots = true;  ///< axial_profile.png beside axial_profile.csv (scripts/plot_nozzle_mixing.py)
   std::string out = "out/nozzle_mixing";
   // two-way rung (two_way.hpp)
-  double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 100, tail_us = 300;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 300;
   std::string two_way_coupling = "penalty";
   std::string two_way_walls = "cone-tube";
-  double wall_radius_mm = 0;
+  double wall_radius_mm = 1.0;            ///< SPH domain radius (0: the chamber's)
+  double sph_skin = 0.3, inflow_mm = 5.0;  ///< Verlet skin of the SPH lists; SPH inflow plane (mm from the orifice entrance)
   // checkpoint / restart (docs/reliability.md): checkpoints go to <out>/checkpoint-<step>.ckpt
   long long checkpoint_every = 0, stop_after_steps = 0;
   std::string restart;
@@ -386,6 +387,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     o.coupling = c.two_way_coupling;
     o.walls = c.two_way_walls;
     o.wall_radius_mm = c.wall_radius_mm;
+    o.skin = c.sph_skin;
+    o.inflow_mm = c.inflow_mm;
     if (c.two_way_coupling == "penalty") line = run_two_way(c, o, coupling::SphDemPenalty{}, nz, j, ode, s, profile);
     else line = run_two_way(c, o, coupling::SphDemDrag<coupling::SchillerNaumann>{}, nz, j, ode, s, profile);
   } else {

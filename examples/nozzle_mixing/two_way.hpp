@@ -3,20 +3,22 @@
 //
 // The whole nozzle at a useful spacing does not fit (about 2.4e10 particle-steps, docs/validation.md),
 // so the two-way physics runs where the grains meet the jet, with the one-way rung on either side:
-//   A. spin-up, one-way (DEM in the prescribed jet): grains fed through the side inlet until they
-//      have crossed the chamber to the jet (--spinup-us);
+//   A. spin-up, one-way (DEM in the prescribed jet): grains fed through the side inlet until the
+//      grain stream reaches the jet at a steady rate (--spinup-us);
 //   B. the two-way window (--two-way-us): SPH water (Tait EOS, c0 = 1480 m/s, cavitation at -0.1 MPa
-//      gauge, Wendland C2, spacing
-//      --dx-um) injected at the orifice exit at the jet speed and pre-filled along the jet as the
-//      one-way field has it (a 600 m/s column of the orifice diameter), removed past the window's
-//      end (--window-mm into the focusing tube) or outside the chamber; SPH walls on the tube part
-//      of the window (the cone and chamber walls are far from the 0.33 mm jet); grains coupled to
-//      the water by SphDemDrag (default) or SphDemPenalty (--two-way-coupling); the DEM
-//      sub-cycled inside each SPH step;
+//      gauge, Wendland C2, spacing --dx-um) injected at the inflow plane (--two-way-inflow-mm) at
+//      the jet speed and pre-filled along the jet as the one-way field has it (a 600 m/s column of
+//      the orifice diameter, minus the volume of grains already there), removed past the window's
+//      end (--window-mm into the focusing tube), above the inflow or beyond --two-way-radius-mm;
+//      SPH walls on the cone inside that radius and on the tube part of the window; grains
+//      coupled to the water by SphDemPenalty (default) or SphDemDrag (--two-way-coupling); the
+//      DEM sub-cycled inside each SPH step;
 //   C. tail, one-way, no more feed (--tail-us): the grains carry on down the rest of the 76 mm
 //      tube in the prescribed tube flow to the exit.
-// The water exit speed in the summary is the one-way tube's (the SPH window ends 3 mm into the
-// tube); the window's own water speed is reported next to it.
+// coupling::FirstWaterMarker records which water each grain met first; the summary's exit
+// statistics are those of the two-way grains only (group_of below), the others are reported
+// separately. The water exit speed in the summary is the one-way tube's (the SPH window ends 3 mm
+// into the tube); the window's own water speed is reported next to it.
 #pragma once
 #include <awj/coupling/sph_dem_drag.hpp>
 #include <awj/coupling/sph_dem_penalty.hpp>
@@ -59,23 +61,49 @@ struct in_water_test {
     return touch || sw >= 0.5;
   }
 };
-/// Phase B bookkeeping after each step: re-index the SPH water (inflow and outflow changed it),
-/// then mark the grains that are in the SPH water (the grains the two-way coupling acted on).
-struct wet_marker {
-  in_water_test in_water;
-  std::vector<char> wet;  // by grain id
+/// The stages of the run, as tags of coupling::FirstWaterMarker: the water a grain met first.
+/// The two-way statistics are those of the grains whose whole history before the focusing tube
+/// is two-way: their first water was the SPH water of the window, once that water had come
+/// through the SPH inlet itself (the marker's established-water rule: a grain first wet at axial
+/// position z, a time t into the window, counts when t >= (z - z_in) / v_jet; the water it met
+/// left the inflow after the window began, so it is not the one-way prefill and it has met every
+/// grain upstream of z), and they entered the tube before the window closed (the tube is one-way
+/// for every grain: the window ends 3 mm into it). The grains that met the prescribed jet first
+/// (in the spin-up or the tail), the prefill, or the SPH water but were still in the chamber when
+/// the window closed (their chamber history ends in the one-way tail) are reported separately:
+/// no number mixes the rungs.
+enum stage_tag : std::uint8_t { stage_spinup = 1, stage_window = 2, stage_tail = 3 };
+/// The groups of grains by first water, in the order of the summary.
+enum class first_water { never = 0, one_way_spinup = 1, sph_prefill = 2, sph = 3, sph_then_one_way = 4, one_way_tail = 5 };
+inline constexpr int first_water_groups = 6;
+inline first_water group_of(const coupling::first_water_record& r) {
+  switch (r.stage) {
+    case stage_spinup: return first_water::one_way_spinup;
+    case stage_window:
+      if (r.before_established) return first_water::sph_prefill;
+      return r.crossing_stage == stage_window ? first_water::sph : first_water::sph_then_one_way;
+    case stage_tail: return first_water::one_way_tail;
+    default: return first_water::never;
+  }
+}
+using Marker = coupling::FirstWaterMarker<in_water_test>;
+/// Window bookkeeping of a lowered SPH inflow: the grains that come within contact reach of the
+/// jet's column above the inflow plane, where the window has no water (each grain once).
+struct above_inflow_watch {
+  real z_in_m = 0, reach_m = 0;  ///< inflow plane; jet radius + contact reach
+  std::vector<char> seen;        // by grain id
+  long long count = 0;
   template <class Sim>
   void after_step(Sim& sim, real /*dt*/) {
-    sim.sph().update_search();
-    auto& g = sim.dem().grains();
+    const auto& g = sim.dem().grains();
     const auto x = g.template span<field::position<3>>();
     const auto id = g.template span<field::id>();
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (static_cast<std::size_t>(id[i]) >= wet.size()) wet.resize(static_cast<std::size_t>(id[i]) + 1024, 0);
-      if (!wet[static_cast<std::size_t>(id[i])] && in_water(x[i])) wet[static_cast<std::size_t>(id[i])] = 1;
+      if (!(x[i].z() < z_in_m && std::hypot(x[i].x(), x[i].y()) < reach_m)) continue;
+      if (static_cast<std::size_t>(id[i]) >= seen.size()) seen.resize(static_cast<std::size_t>(id[i]) + 1024, 0);
+      if (!seen[static_cast<std::size_t>(id[i])]) seen[static_cast<std::size_t>(id[i])] = 1, ++count;
     }
   }
-  bool is_wet(awj::id_t id) const { return id < wet.size() && wet[static_cast<std::size_t>(id)]; }
 };
 
 /// The DEM of the nozzle (the same as the one-way rung's): garnet spheres, carbide walls.
@@ -98,11 +126,13 @@ inline double smallest_grain_dt(const dem::injector_options& io, double jet_spee
 }
 
 struct two_way_options {
-  double dx_um = 55, window_mm = 3, spinup_us = 400, two_way_us = 100, tail_us = 300;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 300;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
-  double wall_radius_mm = 0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
+  double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
   int substeps = 4;
+  double inflow_mm = 5.0;  ///< axial position of the SPH inflow plane (from the orifice entrance); at most the roof's: the roof
+  double skin = 0.3;  ///< Verlet skin of the SPH lists, fraction of the support (sph::Settings::neighbour_skin)
 };
 
 /// Phases A-B-C (header). Fills the summary fields shared with the other rungs and returns the
@@ -166,8 +196,18 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
 
   // ---- A: one-way spin-up
   auto grains = Grains(nozzle_dem(walls, j.speed_m_s), 1);
+  // where the SPH water enters: the orifice exit (the chamber roof), or lower (--two-way-inflow-mm):
+  // the jet is a free column of the orifice diameter at the jet speed in both rungs between the
+  // roof and the first grain it meets, so the SPH can start above the highest point where grains
+  // meet it (measured: the first contacts of 78 grains in a 1200 us one-way spin-up all lay at
+  // z >= 6.4 mm; docs/validation.md). Grains that come near the axis above the inflow plane during
+  // the window are counted (two_way.grains_near_axis_above_inflow): there the model has no water.
+  const double z_in = std::max<double>(nz.z_chamber_top_m, o.inflow_mm * 1e-3);
+  if (!(z_in < nz.z_tube_start_m)) throw invalid_argument("--two-way-inflow-mm", o.inflow_mm, "< the tube entrance, " + io::csv_table::format(units::to_mm(nz.z_tube_start_m)) + " mm");
+  Marker mark0(in_water_test{&ws, contact_reach}, {z_in, j.speed_m_s, nz.z_tube_start_m});
+  mark0.begin_stage(stage_spinup, 0, false);
   Simulation simA(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)), OneWay(field, {}),
-                  Tracker(wear, in_water_test{&ws, contact_reach}, tp));
+                  Tracker(wear, in_water_test{&ws, contact_reach}, tp), std::move(mark0));
   simA.set_max_dt(dt_cap);
   simA.run(t_a, [&](auto& sm) { grains_out(sm); prog.update(t_off + sm.time_s(), steps_total + sm.steps(), 0, "A one-way, grains " + std::to_string(sm.dem().size())); }, frame_dt);
   steps_total += simA.steps();
@@ -178,6 +218,15 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   st.dx_m = o.dx_um * 1e-6;
   st.h_m = 1.3 * st.dx_m;
   st.gravity_m_s2 = vec3(0, 0, units::g_m_s2);
+  st.neighbour_skin = o.skin;
+  // The density detector's upper limit: the jet meets grains at 600 m/s, and the shock of a
+  // 600 m/s impact on a rigid body compresses Tait water (n = 7, c0 = 1480 m/s) to 1.29 rho0
+  // (Rankine-Hugoniot: rho0 u^2 eta / (eta - 1) = B (eta^7 - 1) with B = rho0 c0^2 / 7; real
+  // water's Hugoniot, Us = c0 + 1.79 u, gives 1.31). The default band's 1.3 is that physical
+  // compression, and the session-4 window (a steady grain stream in the jet) stopped on it at
+  // 1.3004 rho0, 62 us in. 1.5 is the compression of an impact at 1290 m/s, twice the jet speed,
+  // which nothing in the nozzle reaches: it still stops a run whose water is crushed unphysically.
+  st.density_ratio_max = 1.5;
   // Tait at the real c0, with cavitation: the chamber is at atmospheric pressure and water's
   // vapour pressure (2.3 kPa at 20 C) is about 0 absolute, so the gauge pressure cannot fall
   // below -0.1 MPa; a stretched particle (a grain pulling the jet apart) cavitates instead of
@@ -188,19 +237,36 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   const int layers = static_cast<int>(std::ceil(water.support_radius_m() / dx - 1e-9));
   // inflow: the emission disc sits `layers` spacings up the orifice, so the water becomes fluid at
   // the orifice exit (the chamber roof), moving at the jet speed
-  sph::CircularInlet<3> in(vec3(0, 0, nz.z_chamber_top_m - layers * dx), vec3(0, 0, 1), r_jet, j.speed_m_s);
+  sph::CircularInlet<3> in(vec3(0, 0, z_in - layers * dx), vec3(0, 0, 1), r_jet, j.speed_m_s);
   water.add_inlet(in);
   // initial state: the one-way field's free jet, a column of the orifice diameter at the jet speed
-  // on the inlet's lattice (so the emitted particles continue it)
+  // on the inlet's lattice (so the emitted particles continue it), without the particles a grain
+  // present now would overlap on the penalty (closer than its radius + dx/2: after a long spin-up
+  // grains sit in the jet when the window opens, and an overlap of up to R + dx/2 on the spring
+  // k = rho0 c0^2 dx would fling the particle off at hundreds of m/s in the first step). The
+  // water then flows around those grains from the first step; they met the prescribed jet first
+  // and are not in the two-way statistics (the first-water marker).
+  std::size_t prefill_skipped = 0;
   {
+    const auto& gA = simA.dem().grains();
+    const auto xg = gA.template span<field::position<3>>();
+    const auto rg = gA.template span<field::radius>();
+    auto held = [&](const vec3& q) {
+      for (std::size_t i = 0; i < xg.size(); ++i)
+        if ((q - xg[i]).squaredNorm() < (rg[i] + 0.5 * dx) * (rg[i] + 0.5 * dx)) return true;
+      return false;
+    };
     const long n = std::max(1L, static_cast<long>(std::floor(2 * r_jet / dx + 1e-9)));
-    for (double z = nz.z_chamber_top_m + 0.5 * dx; z < z_w; z += dx)
+    for (double z = z_in + 0.5 * dx; z < z_w; z += dx)
       for (long a = 0; a < n; ++a)
         for (long b = 0; b < n; ++b) {
           const double u = (a - 0.5 * (n - 1)) * dx, w = (b - 0.5 * (n - 1)) * dx;
-          if (std::hypot(u, w) < r_jet) water.add_fluid_particle(vec3(u, w, z), vec3(0, 0, j.speed_m_s));
+          if (std::hypot(u, w) >= r_jet) continue;
+          if (held(vec3(u, w, z))) ++prefill_skipped;
+          else water.add_fluid_particle(vec3(u, w, z), vec3(0, 0, j.speed_m_s));
         }
   }
+  water.enable_phase_timers();
   // SPH walls (Adami et al. 2012 boundary particles) on the
   // converging cone and on the tube part of the window: the water a grain deflects runs down the
   // cone into the tube, as in the nozzle, instead of leaving through a wall that is not there (the
@@ -234,7 +300,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   }
   // outflow: past the window's end, above the roof, or beyond the domain radius (the chamber
   // wall's by default)
-  sph::OutflowBox<3> ob{vec3(-r_dom, -r_dom, nz.z_chamber_top_m - (layers + 2) * dx), vec3(r_dom, r_dom, z_w)};
+  sph::OutflowBox<3> ob{vec3(-r_dom, -r_dom, z_in - (layers + 2) * dx), vec3(r_dom, r_dom, z_w)};
   ob.max_radius_m = r_dom;
   water.set_outflow(ob);
 
@@ -266,7 +332,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
       }
       const auto& g = sm.dem().grains();
       const auto xg = g.template span<field::position<3>>();
-      const auto& iw = sm.template coupling<2>().in_water;
+      const auto& iw = sm.template coupling<2>().in_water();
       long long in_w = 0;
       for (const auto& q : xg) in_w += iw(q) ? 1 : 0;
       const double rho0 = w.eos().reference_density();
@@ -301,8 +367,13 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   const auto wall_b0 = std::chrono::steady_clock::now();
   auto gB = std::move(simA.dem());
   gB.set_max_substeps(o.substeps);
+  // the marker and the tracker test "in the water" on the SPH search after each step: it is
+  // current then (the symplectic step indexes the particles after its drift and in/outflow, and
+  // nothing moves the water between steps), so the session-3 marker's extra rebuild is gone
+  simA.template coupling<3>().begin_stage(stage_window, 0, true);
   Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange),
-                  wet_marker{in_water_test{&ws, contact_reach}, {}}, std::move(simA.template coupling<2>()));
+                  std::move(simA.template coupling<3>()), std::move(simA.template coupling<2>()),
+                  above_inflow_watch{z_in, r_jet + contact_reach, {}, 0});
   ws.water = &simB.sph();
   simB.sph().update_search();
   const double water_interval = t_b / std::max(4, c.frames);
@@ -318,31 +389,61 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   t_off += simB.time_s();
   ws.water = nullptr;
   const auto& wB = simB.sph();
-  const auto& marker = simB.template coupling<2>();
 
   // ---- C: one-way tail, no feed
   auto gC = std::move(simB.dem());
   gC.set_max_substeps(1);
-  Simulation simC(none{}, std::move(gC), none{}, OneWay(field, {}), std::move(simB.template coupling<3>()));
+  simB.template coupling<2>().begin_stage(stage_tail, 0, false);
+  Simulation simC(none{}, std::move(gC), none{}, OneWay(field, {}), std::move(simB.template coupling<3>()), std::move(simB.template coupling<2>()));
   simC.set_max_dt(dt_cap);
   simC.run(t_c, [&](auto& sm) { grains_out(sm); prog.update(t_off + sm.time_s(), steps_total + sm.steps(), 0, "C one-way tail, grains " + std::to_string(sm.dem().size())); }, frame_dt);
   steps_total += simC.steps();
   auto& tracker = simC.template coupling<1>();
+  const auto& marker = simC.template coupling<2>();
 
-  // ---- summary (the same fields as the one-way rung)
-  std::vector<double> all, a, b, wet;
-  for (const auto& e : tracker.exits()) {
-    all.push_back(e.speed_m_s);
-    if (e.cls == coupling::grain_class::a_jet_first) a.push_back(e.speed_m_s);
-    if (e.cls == coupling::grain_class::b_wall_first) b.push_back(e.speed_m_s);
-    if (marker.is_wet(e.id)) wet.push_back(e.speed_m_s);
+  // ---- summary (the same fields as the one-way rung). The exit statistics at the top level are
+  // those of the two-way grains only (first water: the window's own SPH water); the grains whose
+  // first water was the prescribed jet, or the SPH prefill, are in two_way.exits_by_first_water.
+  struct split {
+    std::vector<double> all, a, b;
+    std::vector<coupling::grain_exit> exits;
+    void add(const coupling::grain_exit& e) {
+      all.push_back(e.speed_m_s);
+      if (e.cls == coupling::grain_class::a_jet_first) a.push_back(e.speed_m_s);
+      if (e.cls == coupling::grain_class::b_wall_first) b.push_back(e.speed_m_s);
+      exits.push_back(e);
+    }
+    io::json_object json() const {
+      io::json_object o;
+      o.set("all", to_json(describe(all))).set("class_a", to_json(describe(a))).set("class_b", to_json(describe(b)));
+      return o;
+    }
+  };
+  split by_first[first_water_groups];
+  std::vector<double> entry_all, entry_a, entry_b;  // tube-entrance speed of the two-way grains that entered in the window
+  for (const auto& e : tracker.exits()) by_first[static_cast<int>(group_of(marker.record(e.id)))].add(e);
+  long long group_count[first_water_groups] = {};
+  const auto n_ids = static_cast<awj::id_t>(std::min<std::size_t>(marker.ids(), static_cast<std::size_t>(simB.template coupling<0>().injector().injected_count())));
+  for (awj::id_t gid = 0; gid < n_ids; ++gid) {
+    const auto r = marker.record(gid);
+    ++group_count[static_cast<int>(group_of(r))];
+    if (group_of(r) != first_water::sph) continue;
+    const auto cls = tracker.grain_class_of(gid);
+    entry_all.push_back(r.crossing_speed_m_s);
+    if (cls == coupling::grain_class::a_jet_first) entry_a.push_back(r.crossing_speed_m_s);
+    if (cls == coupling::grain_class::b_wall_first) entry_b.push_back(r.crossing_speed_m_s);
   }
-  const auto sa = describe(all), sa_a = describe(a), sa_b = describe(b), sa_w = describe(wet);
-  s.set("water_exit_speed_m_s", field.water_speed_m_s(nz.z_exit_m));
+  const split& tw_exits = by_first[static_cast<int>(first_water::sph)];
+  const auto sa = describe(tw_exits.all), sa_a = describe(tw_exits.a), sa_b = describe(tw_exits.b);
+  const double water_exit = field.water_speed_m_s(nz.z_exit_m);
+  s.set("water_exit_speed_m_s", water_exit);
   s.set("abrasive_exit_speed_m_s", to_json(sa));
   s.set("class_a_exit_speed_m_s", to_json(sa_a));
   s.set("class_b_exit_speed_m_s", to_json(sa_b));
-  size_breakdown(s, tracker.exits());
+  s.set("abrasive_to_water_exit_speed_ratio", sa.mean / water_exit);
+  s.set("exit_statistics_grains", "two-way: grains whose first water was the SPH window's own (not its prefill) and which entered the tube inside the window, " +
+                                      std::to_string(sa.n) + " exits (class a " + std::to_string(sa_a.n) + ", class b " + std::to_string(sa_b.n) + ")");
+  size_breakdown(s, tw_exits.exits);
   const auto d = wear.depths_m();
   index_t fmax = 0;
   for (index_t f = 1; f < walls.num_faces(); ++f)
@@ -370,10 +471,13 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // two-way specifics
   io::json_object tw;
   tw.set("coupling", o.coupling).set("dx_um", o.dx_um).set("h_over_dx", 1.3).set("sound_speed_m_s", 1480.0);
-  tw.set("window_z_from_mm", units::to_mm(nz.z_chamber_top_m)).set("window_z_to_mm", units::to_mm(z_w));
+  tw.set("window_z_from_mm", units::to_mm(z_in)).set("window_z_to_mm", units::to_mm(z_w));
   tw.set("spinup_one_way_us", o.spinup_us).set("two_way_us", o.two_way_us).set("tail_one_way_us", o.tail_us);
   tw.set("two_way_steps", static_cast<long long>(simB.steps())).set("two_way_wall_clock_s", wall_b);
   tw.set("dem_substeps_max", o.substeps);
+  tw.set("prefill_particles_skipped_in_grains", static_cast<long long>(prefill_skipped));
+  tw.set("grains_near_axis_above_inflow", simB.template coupling<4>().count);
+  tw.set("sph_domain_radius_mm", units::to_mm(r_dom));
   tw.set("sph_fluid_particles_max", static_cast<long long>(max_fluid)).set("sph_wall_particles", static_cast<long long>(sph_wall_particles));
   tw.set("window_exit_water_speed_m_s", exit_count ? exit_sum / static_cast<double>(exit_count) : NAN);
   io::json_object wm;
@@ -381,8 +485,28 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   wm.set("present_kg", wB.present_mass_kg());
   wm.set("balance_error_kg", wB.initial_mass_kg() + wB.injected_mass_kg() - wB.removed_mass_kg() - wB.present_mass_kg());
   tw.set("water_mass_balance", wm);
-  tw.set("grains_wet_in_window", static_cast<long long>(std::count(marker.wet.begin(), marker.wet.end(), 1)));
-  tw.set("exit_speed_of_grains_wet_in_window_m_s", to_json(sa_w));
+  {
+    // how many grains met which water first, and the exits of each group (separately: no number
+    // mixes the rungs)
+    const char* names[first_water_groups] = {"never", "one_way_spinup", "sph_prefill", "sph", "sph_then_one_way", "one_way_tail"};
+    io::json_object cnt, ex;
+    for (int k = 0; k < first_water_groups; ++k) {
+      cnt.set(names[k], group_count[k]);
+      ex.set(names[k], by_first[k].json());
+    }
+    tw.set("grains_by_first_water", cnt);
+    tw.set("exits_by_first_water_m_s", ex);
+    io::json_object en;
+    en.set("all", to_json(describe(entry_all))).set("class_a", to_json(describe(entry_a))).set("class_b", to_json(describe(entry_b)));
+    tw.set("tube_entry_speed_of_two_way_grains_m_s", en);
+  }
+  {
+    // where the SPH time went (CPU of the master thread per phase of the solver's step)
+    io::json_object ph;
+    const auto& pt = wB.phase_times();
+    for (int k = 0; k < static_cast<int>(sph::phase::count); ++k) ph.set(sph::phase_name(static_cast<sph::phase>(k)), pt.cpu_s[static_cast<std::size_t>(k)]);
+    tw.set("sph_phase_cpu_s", ph);
+  }
   s.set("two_way", tw);
   const auto wp = wear.axial_profile(static_cast<int>(tracker.bins()), {}, vec3(0, 0, 1), vec3::Zero(), 0.0, nz.z_exit_m);
   // axial profile: SPH water in the window (time mean of the second half), the one-way tube beyond
@@ -397,9 +521,31 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   wear.save_regions_csv(out / "wear_regions.csv");
   traj.save(out / "trajectories.csv");
   series.save(out / "window_series.csv");
-  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um): " + std::to_string(tracker.exits().size()) +
-         " grains left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) + ", " +
-         std::to_string(wet.size()) + " wet in the window at " + num_text(sa_w.mean) + "); window water " +
+  {
+    // one row per grain: which water it met first, when (us from the run's start) and where, its
+    // class, the phase and speed of its tube entry, and its exit speed (NaN: not exited)
+    // first_water: 0 never, 1 one-way spin-up, 2 SPH prefill, 3 SPH (two-way: wet and into the
+    // tube in the window), 4 SPH, then still in the chamber when the window closed, 5 one-way tail;
+    // class: 0 unknown, 1 a, 2 b; tube_entry_stage: 0 not entered, 1 spin-up, 2 window, 3 tail
+    io::csv_table fw({"grain_id", "first_water", "t_first_us", "z_first_mm", "r_first_mm", "class", "tube_entry_stage", "tube_entry_speed_m_s", "exit_speed_m_s"});
+    std::vector<double> exit_speed(static_cast<std::size_t>(n_ids), NAN);
+    for (const auto& e : tracker.exits())
+      if (e.id < exit_speed.size()) exit_speed[static_cast<std::size_t>(e.id)] = e.speed_m_s;
+    const double stage_start_us[4] = {0, 0, o.spinup_us, o.spinup_us + o.two_way_us};  // by stage tag
+    for (awj::id_t gid = 0; gid < n_ids; ++gid) {
+      const auto r = marker.record(gid);
+      const bool met = r.stage != 0;
+      fw.row({static_cast<double>(gid), static_cast<double>(group_of(r)), met ? stage_start_us[r.stage] + units::to_us(r.t_s) : NAN,
+              met ? units::to_mm(r.z_m) : NAN, met ? units::to_mm(r.r_m) : NAN, static_cast<double>(tracker.grain_class_of(gid)), static_cast<double>(r.crossing_stage),
+              r.crossing_stage ? static_cast<double>(r.crossing_speed_m_s) : NAN, exit_speed[static_cast<std::size_t>(gid)]});
+    }
+    fw.save(out / "first_water.csv");
+  }
+  const auto& ow = by_first[static_cast<int>(first_water::one_way_spinup)];
+  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um): " + std::to_string(sa.n) +
+         " two-way grains (first water the SPH window's) left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + " of " +
+         std::to_string(sa_a.n) + ", class b " + num_text(sa_b.mean) + " of " + std::to_string(sa_b.n) + "), ratio to the water " +
+         num_text(sa.mean / water_exit) + "; " + std::to_string(ow.all.size()) + " one-way-first grains at " + num_text(describe(ow.all).mean) + "; window water " +
          num_text(exit_count ? exit_sum / static_cast<double>(exit_count) : NAN) + " m/s; deepest wear in " + region;
 }
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <awj/coupling/drag.hpp>
+#include <awj/coupling/nozzle_tracking.hpp>
 #include <awj/coupling/prescribed_flow.hpp>
 #include <awj/dem.hpp>
 #include <awj/models/grain_acceleration.hpp>
@@ -80,4 +81,54 @@ TEST_CASE("coupling: DEM in a prescribed stream agrees with the focusing-tube OD
   // Same physics, two discretisations: agreement within 1 % (the DEM's explicit drag, above).
   CHECK(dem.u_m_s.back() == doctest::Approx(u_ode_end).epsilon(0.01));
   CHECK(ode.exit_water_speed_m_s == doctest::Approx(600.0).epsilon(1e-12));
+}
+
+TEST_CASE("coupling: the first-water marker records the stage of each grain's first water and flags water that predates the stage") {
+  // Four garnet grains in free flight (no walls, no gravity: the DEM moves them exactly
+  // ballistically, x = x0 + v t), water in the half-space z > 0, entering at z_source = -1 mm at
+  // 100 m/s. Stage 1 (no rule) for 5 us, then stage 2 with the established-water rule from
+  // t0 = 5 us: a first contact at z = 0 is the stage's own water once (t - t0) * 100 m/s >= 1 mm,
+  // i.e. from t = 15 us. A contact is recorded after the first step that ends with the grain
+  // inside, so each recorded time lies within one DEM step (5.5 ns) of the exact entry time
+  // (measured: 2.2 ns before it for the early grain, the step's end time and the positions
+  // differing by that round-off of the clock); a wrong stage or rule is off by microseconds.
+  dem::solver_options o;
+  o.max_impact_speed_m_s = 600;
+  dem::Solver<Law> d(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+  const awj::id_t in0 = d.add_grain(vec3(0, 0, 2e-3), vec3::Zero(), 90e-6, 4100);             // in the water from the start
+  const awj::id_t early = d.add_grain(vec3(1e-3, 0, -0.6e-3), vec3(0, 0, 100), 90e-6, 4100);  // enters at 6 us: 1 us into stage 2
+  const awj::id_t late = d.add_grain(vec3(2e-3, 0, -2e-3), vec3(0, 0, 100), 90e-6, 4100);     // enters at 20 us: 15 us into stage 2
+  const awj::id_t dry = d.add_grain(vec3(3e-3, 0, -5e-3), vec3(0, 0, -10), 90e-6, 4100);      // moves away, never wet
+  auto water = [](const vec3& x) { return x.z() > 0; };
+  coupling::FirstWaterMarker<decltype(water)> mark(water, {-1e-3, 100.0, 1e-3});
+  CHECK_THROWS_AS(mark.begin_stage(0, 0, false), awj::invalid_argument);
+  mark.begin_stage(1, 0, false);
+  Simulation sim(none{}, std::move(d), none{}, std::move(mark));
+  auto nothing = [](auto&) {};
+  const double dt = sim.dem().stable_dt();  // the step of the whole run (no contacts, one size)
+  auto within_a_step_of = [&](double t, double exact) { return std::abs(t - exact) <= dt * (1 + 1e-6); };
+  sim.run(5e-6, nothing, 5e-6);
+  sim.coupling<0>().begin_stage(2, sim.time_s(), true);
+  const double t0 = sim.time_s();
+  sim.run(25e-6, nothing, 25e-6);
+  const auto& m = sim.coupling<0>();
+  const auto r0 = m.record(in0), r1 = m.record(early), r2 = m.record(late), r3 = m.record(dry);
+  CHECK(r0.stage == 1);
+  CHECK_FALSE(r0.before_established);  // stage 1 has no rule
+  CHECK(within_a_step_of(r0.t_s, 0.0));
+  CHECK(r0.crossing_stage == 1);  // beyond the plane z = 1 mm from the first step, at rest
+  CHECK(r0.crossing_speed_m_s == doctest::Approx(0.0));
+  CHECK(r1.stage == 2);
+  CHECK(r1.before_established);  // 1 us into the stage at z = 0: 0.1 mm of new water < 1 mm
+  CHECK(within_a_step_of(r1.t_s, 6e-6 - t0));
+  CHECK(r1.crossing_stage == 2);  // z = 1 mm at 16 us
+  CHECK(r1.crossing_speed_m_s == doctest::Approx(100.0).epsilon(1e-6));
+  CHECK(r2.stage == 2);
+  CHECK_FALSE(r2.before_established);  // 15 us into the stage: 1.5 mm of new water >= 1 mm
+  CHECK(within_a_step_of(r2.t_s, 20e-6 - t0));
+  CHECK(r2.crossing_stage == 0);  // at 25 us it is at z = 0.5 mm, short of the plane
+  CHECK(r3.stage == 0);
+  CHECK(m.count(2, true) == 1);
+  CHECK(m.count(2, false) == 1);
+  CHECK(m.count(1, false) == 1);
 }
