@@ -87,6 +87,32 @@ inline first_water group_of(const coupling::first_water_record& r) {
   }
 }
 using Marker = coupling::FirstWaterMarker<in_water_test>;
+/// The tube beyond the window's end during the window: the same prescribed tube water as in the
+/// tail (the one-way rung's), added to the SPH exchange's force (which is zero there, no SPH water
+/// reaches past the window). Without it a grain that enters the tube during the window coasts
+/// through a dry tube until the window closes, and its exit speed depends on the window's length
+/// (measured: two grains left at 514 and 526 m/s after a 250 us window, at 374 and 359 m/s after a
+/// 350 us one).
+struct tube_beyond_window {
+  const coupling::NozzleJetField* field = nullptr;
+  real z_from_m = 0;  ///< the window's end
+  coupling::SchillerNaumann drag{};
+  template <class Sim>
+  void before_step(Sim& sim, real /*dt*/) {
+    auto& dem = sim.dem();
+    const auto& g = dem.grains();
+    const auto x = g.template span<field::position<3>>();
+    const auto v = g.template span<field::velocity<3>>();
+    const auto rad = g.template span<field::radius>();
+    const auto f = dem.external_force();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(x[i].z() > z_from_m)) continue;
+      const coupling::flow_sample s = field->sample(x[i]);
+      if (!s.water) continue;
+      f[i] += drag.force_N(coupling::drag_state{s.density_kg_m3, s.viscosity_Pa_s, s.fluid_fraction, 2 * rad[i]}, s.velocity_m_s - v[i]);
+    }
+  }
+};
 /// Window bookkeeping of a lowered SPH inflow: the grains that come within contact reach of the
 /// jet's column above the inflow plane, where the window has no water (each grain once).
 struct above_inflow_watch {
@@ -373,7 +399,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   simA.template coupling<3>().begin_stage(stage_window, 0, true);
   Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange),
                   std::move(simA.template coupling<3>()), std::move(simA.template coupling<2>()),
-                  above_inflow_watch{z_in, r_jet + contact_reach, {}, 0});
+                  above_inflow_watch{z_in, r_jet + contact_reach, {}, 0}, tube_beyond_window{&field, z_w, {}});
   ws.water = &simB.sph();
   simB.sph().update_search();
   const double water_interval = t_b / std::max(4, c.frames);
