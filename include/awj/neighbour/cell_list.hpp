@@ -466,36 +466,7 @@ class CellList {
   /// (64-bit indices) or a CSR32 (32-bit: half the memory traffic; refused above 2^31 - 1 points).
   template <csr_index Index>
   void neighbour_lists(real radius, BasicCSR<Index>& out) const {
-    const real r2max = check_radius(radius);
-    check_index_width<Index>();
-    const index_t n = size();
-    out.offsets.resize(static_cast<std::size_t>(n) + 1);
-    out.offsets[0] = 0;
-    index_t* off = out.offsets.data();
-    const bool simd = simd_enabled();
-    if (!simd) return lists_generic(uniform_cut{r2max}, out);
-#if AWJ_NEIGHBOUR_AVX512
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-    const std::size_t T = static_cast<std::size_t>(detail::thread_count());
-    if (mask_buf_.size() < T) mask_buf_.resize(T);
-    mask_at_.resize(static_cast<std::size_t>(nblk));
-    for (auto& b : mask_used_) b = 0;
-    mask_used_.resize(T, 0);
-    // Pass 1: list sizes (and hit masks).
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) count_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), r2max, off);
-    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
-    out.indices.resize(static_cast<std::size_t>(off[n]));
-    Index* idx = out.indices.data();
-    const Index* ord = sorted_order<Index>();
-    // Pass 2: fill each list at its place.
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) fill_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
-#endif
+    lists_impl<false>(radius, out);
   }
   /// Half lists in the cell order: each pair closer than radius once, in the list of the point
   /// that comes first in cell_order() (j in i's list only when j comes later). The cell order
@@ -506,33 +477,7 @@ class CellList {
   /// distance tests and half the memory of neighbour_lists.
   template <csr_index Index>
   void half_neighbour_lists(real radius, BasicCSR<Index>& out) const {
-    const real r2max = check_radius(radius);
-    check_index_width<Index>();
-    const index_t n = size();
-    out.offsets.resize(static_cast<std::size_t>(n) + 1);
-    out.offsets[0] = 0;
-    if (!simd_enabled()) return half_lists_generic(r2max, out);
-#if AWJ_NEIGHBOUR_AVX512
-    index_t* off = out.offsets.data();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-    const std::size_t T = static_cast<std::size_t>(detail::thread_count());
-    if (mask_buf_.size() < T) mask_buf_.resize(T);
-    mask_at_.resize(static_cast<std::size_t>(nblk));
-    for (auto& b : mask_used_) b = 0;
-    mask_used_.resize(T, 0);
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) count_half_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), r2max, off);
-    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
-    out.indices.resize(static_cast<std::size_t>(off[n]));
-    Index* idx = out.indices.data();
-    const Index* ord = sorted_order<Index>();
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) fill_half_block_avx512(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
-#endif
+    lists_impl<true>(radius, out);
   }
   /// Number of layers of cells across the last axis (the slowest axis of cell_order()).
   index_t layer_count() const noexcept { return size() == 0 ? 0 : static_cast<index_t>(ncell_[Dim - 1]); }
@@ -559,7 +504,7 @@ class CellList {
   void neighbour_lists(const variable_radius& v, BasicCSR<Index>& out) const {
     check_variable(v);
     check_index_width<Index>();
-    lists_generic(variable_cut{v, order_.data()}, out);
+    lists_generic<false>(variable_cut{v, order_.data()}, out);
   }
 
   /// Visit every indexed point j with |q - x_j| < radius: f(j, q - x_j, r^2). q may be anywhere,
@@ -623,6 +568,40 @@ class CellList {
     return {s, e};
   }
 
+  /// Full (Half = false) or half lists (only partners later in cell order) within radius:
+  /// two passes over blocks of kBlock sorted particles, sizes then fill.
+  template <bool Half, class Index>
+  void lists_impl(real radius, BasicCSR<Index>& out) const {
+    const real r2max = check_radius(radius);
+    check_index_width<Index>();
+    const index_t n = size();
+    out.offsets.resize(static_cast<std::size_t>(n) + 1);
+    out.offsets[0] = 0;
+    if (!simd_enabled()) return lists_generic<Half>(uniform_cut{r2max}, out);
+#if AWJ_NEIGHBOUR_AVX512
+    index_t* off = out.offsets.data();
+    const index_t nblk = (n + kBlock - 1) / kBlock;
+    const std::size_t T = static_cast<std::size_t>(detail::thread_count());
+    if (mask_buf_.size() < T) mask_buf_.resize(T);
+    mask_at_.resize(static_cast<std::size_t>(nblk));
+    for (auto& b : mask_used_) b = 0;
+    mask_used_.resize(T, 0);
+    // Pass 1: list sizes (and hit masks).
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk) count_block_avx512<Half>(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), r2max, off);
+    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
+    out.indices.resize(static_cast<std::size_t>(off[n]));
+    Index* idx = out.indices.data();
+    const Index* ord = sorted_order<Index>();
+    // Pass 2: fill each list at its place.
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+#endif
+    for (index_t blk = 0; blk < nblk; ++blk) fill_block_avx512<Half>(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
+#endif
+  }
   template <class Index>
   void check_index_width() const {
     if constexpr (sizeof(Index) < sizeof(index_t))
@@ -888,7 +867,9 @@ class CellList {
   }
 
   /// Two-pass CSR (sizes, prefix sum, fill), parallel over blocks of cells: the portable path.
-  template <class Cut2, class Index>
+  /// Half: for sorted point k only the candidates m > k (the ranges are in cell order: those
+  /// before k's own row are skipped whole, its own row from k + 1).
+  template <bool Half, class Cut2, class Index>
   void lists_generic(Cut2 cut2, BasicCSR<Index>& out) const {
     const index_t n = size();
     out.offsets.resize(static_cast<std::size_t>(n) + 1);
@@ -904,8 +885,9 @@ class CellList {
           const point q = sorted_point(k);
           index_t c = 0;
           for (int r = 0; r < nr; ++r)
-            for (index_t m = be[2 * r]; m < be[2 * r + 1]; ++m) c += squared_distance<Dim>(q, sorted_point(m)) < cut2(k, m);
-          off[order_[static_cast<std::size_t>(k)] + 1] = c - 1;  // minus itself (distance 0 < cut)
+            for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < be[2 * r + 1]; ++m)
+              c += squared_distance<Dim>(q, sorted_point(m)) < cut2(k, m);
+          off[order_[static_cast<std::size_t>(k)] + 1] = Half ? c : c - 1;  // full: minus itself (distance 0 < cut)
         }
       });
     for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
@@ -920,47 +902,9 @@ class CellList {
           const point q = sorted_point(k);
           Index* dst = idx + off[order_[static_cast<std::size_t>(k)]];
           for (int r = 0; r < nr; ++r)
-            for (index_t m = be[2 * r]; m < be[2 * r + 1]; ++m)
+            for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < be[2 * r + 1]; ++m)
               if (m != k && squared_distance<Dim>(q, sorted_point(m)) < cut2(k, m))
                 *dst++ = static_cast<Index>(order_[static_cast<std::size_t>(m)]);
-        }
-      });
-  }
-
-  /// half_neighbour_lists, portable path: for sorted point k only the candidates m > k (the ranges
-  /// are in cell order: those before k's own row are skipped whole, its own row from k + 1).
-  template <class Index>
-  void half_lists_generic(real r2max, BasicCSR<Index>& out) const {
-    const index_t n = size();
-    index_t* off = out.offsets.data();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk)
-      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          index_t c = 0;
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m) c += squared_distance<Dim>(q, sorted_point(m)) < r2max;
-          off[order_[static_cast<std::size_t>(k)] + 1] = c;
-        }
-      });
-    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
-    out.indices.resize(static_cast<std::size_t>(off[n]));
-    Index* idx = out.indices.data();
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk)
-      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          Index* dst = idx + off[order_[static_cast<std::size_t>(k)]];
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m)
-              if (squared_distance<Dim>(q, sorted_point(m)) < r2max) *dst++ = static_cast<Index>(order_[static_cast<std::size_t>(m)]);
         }
       });
   }
@@ -998,7 +942,9 @@ class CellList {
       return d2_sum(dx, dy);
   }
   /// Pass 1: the size of each list, and the hit mask of every 8-candidate step, stored in the
-  /// calling thread's mask buffer so that pass 2 does not recompute distances.
+  /// calling thread's mask buffer so that pass 2 does not recompute distances. Half: only the
+  /// candidates m > k (pass 2 recomputes the same per-particle range starts).
+  template <bool Half>
   AWJ_NEIGHBOUR_AVX512_TARGET void count_block_avx512(index_t blk, index_t kb, index_t ke, real r2max, index_t* off) const {
     const __m512d r2v = _mm512_set1_pd(r2max);
     const real* X[Dim];
@@ -1027,12 +973,14 @@ class CellList {
         std::memcpy(buf.data() + pos + sizeof h2, be, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
       }
       std::uint8_t* mk = buf.data() + pos + head;
-      // The cell's own particles are all in one range rs; its masks start at step s0 of each
-      // particle's mask sequence. Each particle's own bit is cleared after the loop (it is
-      // always a hit: distance 0 < radius), which keeps the inner loop free of that test.
+      // Full lists: the cell's own particles are all in one range rs; its masks start at step
+      // s0 of each particle's mask sequence. Each particle's own bit is cleared after the loop
+      // (it is always a hit: distance 0 < radius), which keeps the inner loop free of that test.
+      // Half lists start after the particle and never meet it.
       int rs = 0;
       std::size_t s0 = 0;
-      while (rs < nr && !(be[2 * rs] <= cb && cb < be[2 * rs + 1])) s0 += static_cast<std::size_t>((be[2 * rs + 1] - be[2 * rs] + 7) / 8), ++rs;
+      if constexpr (!Half)
+        while (rs < nr && !(be[2 * rs] <= cb && cb < be[2 * rs + 1])) s0 += static_cast<std::size_t>((be[2 * rs + 1] - be[2 * rs] + 7) / 8), ++rs;
       for (index_t k = cb; k < ce; ++k) {
         __m512d qv[Dim];
         for (int d = 0; d < Dim; ++d) qv[d] = _mm512_set1_pd(X[d][k]);
@@ -1040,7 +988,7 @@ class CellList {
         int c = 0;
         for (int r = 0; r < nr; ++r) {
           const index_t e = be[2 * r + 1];
-          index_t m = be[2 * r];
+          index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r];
           for (; m + 8 <= e; m += 8) {
             const __mmask8 hit = _mm512_cmp_pd_mask(d2_8(qv, X, m), r2v, _CMP_LT_OQ);
             *mk++ = static_cast<std::uint8_t>(hit);
@@ -1053,16 +1001,21 @@ class CellList {
             c += __builtin_popcount(static_cast<unsigned>(hit));
           }
         }
-        const index_t o = k - be[2 * rs];
-        mine[s0 + static_cast<std::size_t>(o / 8)] &= static_cast<std::uint8_t>(~(1u << (o % 8)));
-        off[ord[k] + 1] = c - 1;  // minus itself
+        if constexpr (Half) {
+          (void)mine;
+          off[ord[k] + 1] = c;
+        } else {
+          const index_t o = k - be[2 * rs];
+          mine[s0 + static_cast<std::size_t>(o / 8)] &= static_cast<std::uint8_t>(~(1u << (o % 8)));
+          off[ord[k] + 1] = c - 1;  // minus itself
+        }
       }
-      pos = need;
+      pos = static_cast<std::size_t>(mk - buf.data());  // = need for full lists; need is an upper bound for half ones
     }
     mask_used_[t] = pos;
   }
   /// Pass 2: each list written at its place from the stored hit masks.
-  template <class Index>
+  template <bool Half, class Index>
   AWJ_NEIGHBOUR_AVX512_TARGET void fill_block_avx512(index_t blk, index_t kb, index_t ke, const index_t* off, const Index* ord,
                                                      Index* idx) const {
     const auto at = mask_at_[static_cast<std::size_t>(blk)];
@@ -1081,108 +1034,12 @@ class CellList {
         Index* const end = idx + off[i + 1];
         for (int r = 0; r < nr; ++r) {
           const index_t e = be[2 * r + 1];
-          for (index_t m = be[2 * r]; m < e; m += 8) {
+          for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < e; m += 8) {
             const __mmask8 hit = static_cast<__mmask8>(*mk++);
             const int p = __builtin_popcount(static_cast<unsigned>(hit));
             if constexpr (sizeof(Index) == 8) {
               const __m512i packed = _mm512_maskz_compress_epi64(hit, _mm512_maskz_loadu_epi64(hit, ord + m));
               if (end - dst >= 8)  // a full store stays inside this list (the tail is rewritten)
-                _mm512_storeu_si512(static_cast<void*>(dst), packed);
-              else
-                _mm512_mask_storeu_epi64(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
-            } else {
-              const __m256i packed = _mm256_maskz_compress_epi32(hit, _mm256_maskz_loadu_epi32(hit, ord + m));
-              if (end - dst >= 8)
-                _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), packed);
-              else
-                _mm256_mask_storeu_epi32(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
-            }
-            dst += p;
-          }
-        }
-      }
-    }
-  }
-  /// half_neighbour_lists, pass 1: list sizes and hit masks (candidates m > k only; the mask
-  /// record of a cell is [cell end, nr, ranges] then each particle's masks, pass 2 recomputing
-  /// the same per-particle range starts).
-  AWJ_NEIGHBOUR_AVX512_TARGET void count_half_block_avx512(index_t blk, index_t kb, index_t ke, real r2max, index_t* off) const {
-    const __m512d r2v = _mm512_set1_pd(r2max);
-    const real* X[Dim];
-    for (int d = 0; d < Dim; ++d) X[d] = xs_[static_cast<std::size_t>(d)].data();
-    const index_t* ord = order_.data();
-    const std::size_t t = static_cast<std::size_t>(detail::thread_id());
-    std::vector<std::uint8_t>& buf = mask_buf_[t];
-    std::size_t pos = mask_used_[t];
-    mask_at_[static_cast<std::size_t>(blk)] = {t, pos};
-    index_t be[2 * kMaxRanges];
-    const std::uint64_t* key = sorted_key_.data();
-    for (index_t cb = kb, ce; cb < ke; cb = ce) {
-      ce = cb + 1;
-      while (ce < ke && key[ce] == key[cb]) ++ce;
-      const int nr = cell_ranges(cb, be);
-      std::size_t steps = 0;
-      for (int r = 0; r < nr; ++r) steps += static_cast<std::size_t>((be[2 * r + 1] - be[2 * r] + 7) / 8);
-      const std::size_t head = sizeof(index_t) * (2 + 2 * static_cast<std::size_t>(nr));
-      const std::size_t need = pos + head + steps * static_cast<std::size_t>(ce - cb);  // an upper bound
-      if (buf.size() < need) buf.resize(std::max(need, 2 * buf.size()));
-      {
-        const index_t h2[2] = {ce, nr};
-        std::memcpy(buf.data() + pos, h2, sizeof h2);
-        std::memcpy(buf.data() + pos + sizeof h2, be, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
-      }
-      std::uint8_t* mk = buf.data() + pos + head;
-      for (index_t k = cb; k < ce; ++k) {
-        __m512d qv[Dim];
-        for (int d = 0; d < Dim; ++d) qv[d] = _mm512_set1_pd(X[d][k]);
-        int c = 0;
-        for (int r = 0; r < nr; ++r) {
-          const index_t e = be[2 * r + 1];
-          index_t m = std::max(be[2 * r], k + 1);
-          for (; m + 8 <= e; m += 8) {
-            const __mmask8 hit = _mm512_cmp_pd_mask(d2_8(qv, X, m), r2v, _CMP_LT_OQ);
-            *mk++ = static_cast<std::uint8_t>(hit);
-            c += __builtin_popcount(static_cast<unsigned>(hit));
-          }
-          if (m < e) {
-            const __mmask8 lm = static_cast<__mmask8>((1u << (e - m)) - 1u);
-            const __mmask8 hit = _mm512_mask_cmp_pd_mask(lm, d2_8(qv, X, m, lm), r2v, _CMP_LT_OQ);
-            *mk++ = static_cast<std::uint8_t>(hit);
-            c += __builtin_popcount(static_cast<unsigned>(hit));
-          }
-        }
-        off[ord[k] + 1] = c;
-      }
-      pos = static_cast<std::size_t>(mk - buf.data());
-    }
-    mask_used_[t] = pos;
-  }
-  /// half_neighbour_lists, pass 2: each list written at its place from the stored hit masks.
-  template <class Index>
-  AWJ_NEIGHBOUR_AVX512_TARGET void fill_half_block_avx512(index_t blk, index_t kb, index_t ke, const index_t* off, const Index* ord,
-                                                          Index* idx) const {
-    const auto at = mask_at_[static_cast<std::size_t>(blk)];
-    const std::uint8_t* mk = mask_buf_[at.first].data() + at.second;
-    index_t be[2 * kMaxRanges];
-    for (index_t cb = kb, ce; cb < ke; cb = ce) {
-      index_t h2[2];
-      std::memcpy(h2, mk, sizeof h2);
-      ce = h2[0];
-      const int nr = static_cast<int>(h2[1]);
-      std::memcpy(be, mk + sizeof h2, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
-      mk += sizeof h2 + sizeof(index_t) * 2 * static_cast<std::size_t>(nr);
-      for (index_t k = cb; k < ce; ++k) {
-        const index_t i = order_[static_cast<std::size_t>(k)];
-        Index* dst = idx + off[i];
-        Index* const end = idx + off[i + 1];
-        for (int r = 0; r < nr; ++r) {
-          const index_t e = be[2 * r + 1];
-          for (index_t m = std::max(be[2 * r], k + 1); m < e; m += 8) {
-            const __mmask8 hit = static_cast<__mmask8>(*mk++);
-            const int p = __builtin_popcount(static_cast<unsigned>(hit));
-            if constexpr (sizeof(Index) == 8) {
-              const __m512i packed = _mm512_maskz_compress_epi64(hit, _mm512_maskz_loadu_epi64(hit, ord + m));
-              if (end - dst >= 8)
                 _mm512_storeu_si512(static_cast<void*>(dst), packed);
               else
                 _mm512_mask_storeu_epi64(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
