@@ -63,6 +63,9 @@
 #else
 #define AWJ_SPH_AVX512 0
 #endif
+#if AWJ_SPH_AVX512
+#include <immintrin.h>
+#endif
 #if defined(__GNUC__) || defined(__clang__)
 #define AWJ_SPH_INLINE [[gnu::always_inline]] inline
 #else
@@ -727,7 +730,7 @@ class Solver {
       for (index_t i = 0; i < n; ++i)
         if (kd[i] == FL) { rho[i] = drho[i]; drho[i] = 0; }
     } else {
-      pack_volumes();
+      pack_records();
       zero_rates<true, false>();
       run_slabs([&](index_t b, index_t e) { continuity_block(b, e); });
     }
@@ -793,8 +796,7 @@ class Solver {
   template <bool Continuity>
   void force_pass() {
     const index_t n = static_cast<index_t>(P_.size());
-    if constexpr (Continuity) pack_volumes();
-    pack_pressure_terms();
+    pack_records();
     const bool extras = s_.kinematic_viscosity_m2_s > 0 || s_.xsph_epsilon > 0;
     zero_rates<Continuity, true>();
     if (extras) run_slabs([&](index_t b, index_t e) { force_block<Continuity, true>(b, e); });
@@ -982,25 +984,110 @@ class Solver {
       }
     }
   }
-  void pack_volumes() {
+  // The pair loops read each neighbour's values from two 64-byte records (A: position, velocity,
+  // mass, density; B: the factors below), copied for 8 neighbours at a time into a small buffer
+  // that the vectorised loop reads with unit stride: GCC turns the copy into 8 vector loads and a
+  // transpose (vpermt2pd) instead of emulating one gather per value and lane, and the last,
+  // partial group of a list is padded with a dummy record far outside every support (no term),
+  // so that no scalar remainder loop runs. Packed before each pair pass.
+  struct alignas(64) rec8 {
+    real s[8];
+  };
+  // B slots: nf m/rho (the diffusion volume, 0 for walls), nf, ff, c, p/rho^2, 1/rho
+  enum : int { b_vol = 0, b_nf = 1, b_ff = 2, b_c = 3, b_pr2 = 4, b_irho = 5 };
+  void pack_records() {
     const index_t n = static_cast<index_t>(P_.size());
-    const auto rho = P_.template span<awj::field::density>();
-    irho_.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (index_t i = 0; i < n; ++i) irho_[static_cast<std::size_t>(i)] = 1 / rho[i];
-  }
-  void pack_pressure_terms() {
-    const index_t n = static_cast<index_t>(P_.size());
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    const auto v = P_.template span<awj::field::velocity<Dim>>();
+    const auto m = P_.template span<awj::field::mass>();
     const auto rho = P_.template span<awj::field::density>();
     const auto p = P_.template span<awj::field::pressure>();
-    irho_.resize(static_cast<std::size_t>(n));
-    pr2_.resize(static_cast<std::size_t>(n));
+    const auto c = P_.template span<field::sound_speed>();
+    recA_.resize(static_cast<std::size_t>(n) + 1);
+    recB_.resize(static_cast<std::size_t>(n) + 1);
+    rec8* A = recA_.data();
+    rec8* B = recB_.data();
+    const real* nf = nf_.data();
+    const real* ff = ff_.data();
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) {
       const real ir = 1 / rho[i];
-      irho_[static_cast<std::size_t>(i)] = ir;
-      pr2_[static_cast<std::size_t>(i)] = p[i] * ir * ir;
+      rec8& a = A[i];
+      rec8& b = B[i];
+      a.s[0] = x[i][0];
+      a.s[1] = x[i][1];
+      a.s[2] = Dim == 3 ? x[i][Dim - 1] : real(0);
+      a.s[3] = v[i][0];
+      a.s[4] = v[i][1];
+      a.s[5] = Dim == 3 ? v[i][Dim - 1] : real(0);
+      a.s[6] = m[i];
+      a.s[7] = rho[i];
+      b.s[b_vol] = nf[i] * m[i] * ir;
+      b.s[b_nf] = nf[i];
+      b.s[b_ff] = ff[i];
+      b.s[b_c] = c[i];
+      b.s[b_pr2] = p[i] * ir * ir;
+      b.s[b_irho] = ir;
+      b.s[6] = b.s[7] = 0;
     }
+    // the dummy: 1e30 m away in every direction (r^2 ~ 3e60 stays finite), no mass, no factors:
+    // its kernel gradient is exactly 0 and so is each of its terms
+    A[n] = rec8{{1e30, 1e30, Dim == 3 ? 1e30 : 0, 0, 0, 0, 0, 1}};
+    B[n] = rec8{{0, 0, 0, 0, 0, 0, 0, 0}};
+  }
+  // the records of the neighbours nb[k, k + 8) (the dummy n past k1) transposed into ta[slot][lane]
+  // and tb[slot][lane]; returns how many are real. With AVX-512: 8 row loads and an 8 x 8
+  // transpose in 24 shuffles per record (GCC does not form it from the scalar copy).
+  using group = real[8][8];
+  template <bool Avx>
+  AWJ_SPH_INLINE static int load_group(const rec8* A, const rec8* B, const std::int32_t* nb, index_t k, index_t k1, std::int32_t dummy,
+                                       group& ta, group& tb) noexcept {
+    const int cnt = static_cast<int>(std::min<index_t>(8, k1 - k));
+    std::int32_t js[8];
+    for (int l = 0; l < 8; ++l) js[l] = l < cnt ? nb[k + l] : dummy;
+#if AWJ_SPH_AVX512
+    if constexpr (Avx) {
+      transpose8(A, js, ta);
+      transpose8(B, js, tb);
+      return cnt;
+    }
+#endif
+    for (int l = 0; l < 8; ++l)
+      for (int c = 0; c < 8; ++c) {
+        ta[c][l] = A[js[l]].s[c];
+        tb[c][l] = B[js[l]].s[c];
+      }
+    return cnt;
+  }
+#if AWJ_SPH_AVX512
+  AWJ_SPH_AVX512_TARGET static void transpose8(const rec8* R, const std::int32_t (&js)[8], group& t) noexcept {
+    // (the maskz forms with a full mask: the plain ones pass an undefined source that GCC 12
+    // reports as maybe-uninitialized)
+    const __mmask8 all = 0xFF;
+    __m512d r[8], u[8], w[8];
+    for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(R[js[l]].s);
+    // (1) pairs of rows interleaved within 128-bit lanes: u[2p] = slots 0,2,4,6 of rows 2p, 2p+1;
+    // (2) pairs of those: w = slots {0,4}, {2,6} (from u even) and {1,5}, {3,7} (u odd) of 4 rows;
+    // (3) 256-bit halves of rows 0-3 and 4-7 joined
+    for (int p = 0; p < 4; ++p) {
+      u[2 * p] = _mm512_maskz_unpacklo_pd(all, r[2 * p], r[2 * p + 1]);
+      u[2 * p + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * p], r[2 * p + 1]);
+    }
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (int q = 0; q < 2; ++q) {  // rows 4q .. 4q + 3
+      w[4 * q + 0] = _mm512_permutex2var_pd(u[4 * q], lo, u[4 * q + 2]);      // slots 0, 4
+      w[4 * q + 1] = _mm512_permutex2var_pd(u[4 * q + 1], lo, u[4 * q + 3]);  // slots 1, 5
+      w[4 * q + 2] = _mm512_permutex2var_pd(u[4 * q], hi, u[4 * q + 2]);      // slots 2, 6
+      w[4 * q + 3] = _mm512_permutex2var_pd(u[4 * q + 1], hi, u[4 * q + 3]);  // slots 3, 7
+    }
+    for (int c = 0; c < 4; ++c) {
+      _mm512_store_pd(t[c], _mm512_maskz_shuffle_f64x2(all, w[c], w[4 + c], 0x44));
+      _mm512_store_pd(t[c + 4], _mm512_maskz_shuffle_f64x2(all, w[c], w[4 + c], 0xEE));
+    }
+  }
+#endif
+  static real lane_sum(const real (&s)[8]) noexcept {
+    return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
   }
   AWJ_SPH_INLINE static point minus_vec(real d0, real d1, real d2) noexcept {
     if constexpr (Dim == 3) return point(-d0, -d1, -d2);
@@ -1025,52 +1112,53 @@ class Solver {
 #endif
     continuity_generic(b, e);
   }
-  void continuity_generic(index_t b, index_t e) { continuity_body(b, e); }
+  void continuity_generic(index_t b, index_t e) { continuity_body<false>(b, e); }
 #if AWJ_SPH_AVX512
-  AWJ_SPH_AVX512_TARGET void continuity_block_avx512(index_t b, index_t e) { continuity_body(b, e); }
+  AWJ_SPH_AVX512_TARGET void continuity_block_avx512(index_t b, index_t e) { continuity_body<true>(b, e); }
 #endif
   // drho_i/dt = sum_j m_j v_ij . grad W_ij (walls seen at rest) + delta-SPH (fluid neighbours),
-  // for both particles of each owned pair of the particles slab_order_[qb, qe)
+  // for both particles of each owned pair of the particles slab_order_[qb, qe), 8 neighbours at a
+  // time (pack_records); i's sums kept per lane, added in a fixed order at the end of its list
+  template <bool Avx>
   AWJ_SPH_INLINE void continuity_body(index_t qb, index_t qe) {
-    // positions and velocities read as flat arrays (component c of particle j at Dim j + c): GCC
-    // forms a gather only from base + index * {1, 2, 4, 8}, not from the 24-byte stride of x[j][c]
-    const real* xf = flat(P_.template span<awj::field::position<Dim>>().data());
-    const real* vf = flat(P_.template span<awj::field::velocity<Dim>>().data());
-    const real* m = P_.template span<awj::field::mass>().data();
-    const real* rho = P_.template span<awj::field::density>().data();
     real* drho = P_.template span<field::density_rate>().data();
-    const real* nf = nf_.data();
-    const real* ff = ff_.data();
-    const real* irho = irho_.data();
+    const rec8* A = recA_.data();
+    const rec8* B = recB_.data();
     const index_t* off = half_.offsets.data();
     const std::int32_t* nb = half_.indices.data();
     const index_t* order = slab_order_.data();
+    const std::int32_t dummy = static_cast<std::int32_t>(P_.size());
     const real h = s_.h_m, eta2 = 0.01 * h * h;
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
+    alignas(64) group a, b;
+    alignas(64) real acc[8], tj[8];
     for (index_t q = qb; q < qe; ++q) {
       const index_t i = order[q];
-      const real xi0 = xf[Dim * i], xi1 = xf[Dim * i + 1], xi2 = Dim == 3 ? xf[Dim * i + Dim - 1] : real(0);
-      const real vi0 = vf[Dim * i], vi1 = vf[Dim * i + 1], vi2 = Dim == 3 ? vf[Dim * i + Dim - 1] : real(0);
-      const real rhoi = rho[i], mi = m[i], wi = nf[i], iri = irho[i];
-      real dri = 0;
-      const index_t k0 = off[i], k1 = off[i + 1];
-#pragma omp simd reduction(+ : dri)
-      for (index_t k = k0; k < k1; ++k) {
-        const std::int32_t j = nb[k];
-        const real wj = nf[j];
-        const real d0 = xi0 - xf[Dim * j], d1 = xi1 - xf[Dim * j + 1], d2 = Dim == 3 ? xi2 - xf[Dim * j + Dim - 1] : real(0);
-        const real vj0 = vf[Dim * j], vj1 = vf[Dim * j + 1], vj2 = Dim == 3 ? vf[Dim * j + Dim - 1] : real(0);
-        const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        const real r = std::sqrt(r2);
-        const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
-        const auto t = continuity_pair(dif, dcoef, eta2, {vi0, vi1, vi2}, {vj0, vj1, vj2}, {d0, d1, d2}, r2, F, wi, wj, mi, m[j], rhoi,
-                                       rho[j], iri, irho[j]);
-        dri += t.i;
-        drho[j] += ff[j] * t.j;
+      const rec8 ai = A[i], bi = B[i];
+      const real xi0 = ai.s[0], xi1 = ai.s[1], xi2 = ai.s[2];
+      const real nfi = bi.s[b_nf], wvi0 = nfi * ai.s[3], wvi1 = nfi * ai.s[4], wvi2 = nfi * ai.s[5];
+      const real mi = ai.s[6], rhoi = ai.s[7], voli = bi.s[b_vol];
+      for (int l = 0; l < 8; ++l) acc[l] = 0;
+      const index_t k1 = off[i + 1];
+      for (index_t k = off[i]; k < k1; k += 8) {
+        const int cnt = load_group<Avx>(A, B, nb, k, k1, dummy, a, b);
+#pragma omp simd
+        for (int l = 0; l < 8; ++l) {
+          const real d0 = xi0 - a[0][l], d1 = xi1 - a[1][l], d2 = Dim == 3 ? xi2 - a[2][l] : real(0);
+          const real nfj = b[b_nf][l];
+          const real vt = (wvi0 - nfj * a[3][l]) * d0 + (wvi1 - nfj * a[4][l]) * d1 + (Dim == 3 ? (wvi2 - nfj * a[5][l]) * d2 : real(0));
+          const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
+          const real r = std::sqrt(r2);
+          const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
+          const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, a[6][l], rhoi, a[7][l], voli, b[b_vol][l]);
+          acc[l] += t.i;
+          tj[l] = b[b_ff][l] * t.j;
+        }
+        for (int l = 0; l < cnt; ++l) drho[nb[k + l]] += tj[l];
       }
-      drho[i] += ff[i] * dri;
+      drho[i] += bi.s[b_ff] * lane_sum(acc);
     }
   }
   // psi of the diffusion policy for x_ji = (x0, x1, x2): its component form when it has one (no
@@ -1082,26 +1170,26 @@ class Solver {
       return d.psi(rho_i, rho_j, plus_vec(x0, x1, x2));
   }
   // The continuity and delta-SPH terms of one pair, for i and for j (one function for the
-  // continuity pass and the predictor-corrector's fused pass): drho_i/dt gets m_j F v_ij . x_ij
-  // with a wall j seen at rest (w_j = 0), drho_j/dt the same seen from j; F = W'(r)/r,
-  // x_ij = d, the diffusion between fluid particles only (w = 1).
+  // continuity pass and the predictor-corrector's fused pass): drho_i/dt gets m_j F vt and
+  // drho_j/dt gets m_i F vt, with vt = (w_i v_i - w_j v_j) . x_ij (walls, w = 0, seen at rest: for a
+  // fluid i this is v_ij . x_ij with a wall j at rest, and for a fluid j with a wall i the term j
+  // gets; a wall's own rate is dropped), F = W'(r)/r, x_ij = d; the diffusion between fluid
+  // particles only, through the volumes vol = w m / rho (0 for walls).
   struct pair_terms {
     real i, j;
   };
   struct xyz {
     real c0, c1, c2;
   };
-  AWJ_SPH_INLINE static pair_terms continuity_pair(const D& dif, real dcoef, real eta2, xyz vi, xyz vj, xyz d, real r2, real F,
-                                                   real wi, real wj, real mi, real mj, real rhoi, real rhoj, real iri, real irj) noexcept {
-    const real vti = (vi.c0 - wj * vj.c0) * d.c0 + (vi.c1 - wj * vj.c1) * d.c1 + (vi.c2 - wj * vj.c2) * d.c2;
-    const real vtj = (wi * vi.c0 - vj.c0) * d.c0 + (wi * vi.c1 - vj.c1) * d.c1 + (wi * vi.c2 - vj.c2) * d.c2;
-    real ti = mj * F * vti, tj = mi * F * vtj;
+  AWJ_SPH_INLINE static pair_terms continuity_pair(const D& dif, real dcoef, real eta2, real vt, xyz d, real r2, real F, real mi, real mj,
+                                                   real rhoi, real rhoj, real voli, real volj) noexcept {
+    real ti = mj * F * vt, tj = mi * F * vt;
     if constexpr (D::enabled) {
       const real cd = dcoef * (-F * r2) / (r2 + eta2);
-      ti += cd * wj * psi_of(dif, rhoi, rhoj, -d.c0, -d.c1, -d.c2) * mj * irj;
-      tj += cd * wi * psi_of(dif, rhoj, rhoi, d.c0, d.c1, d.c2) * mi * iri;
+      ti += cd * psi_of(dif, rhoi, rhoj, -d.c0, -d.c1, -d.c2) * volj;
+      tj += cd * psi_of(dif, rhoj, rhoi, d.c0, d.c1, d.c2) * voli;
     } else {
-      (void)dif, (void)dcoef, (void)eta2, (void)rhoi, (void)rhoj, (void)iri, (void)irj;
+      (void)dif, (void)dcoef, (void)eta2, (void)rhoi, (void)rhoj, (void)voli, (void)volj, (void)d, (void)r2;
     }
     return {ti, tj};
   }
@@ -1119,105 +1207,129 @@ class Solver {
     force_generic<Continuity, Extras>(b, e);
   }
   template <bool Continuity, bool Extras>
-  void force_generic(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
+  void force_generic(index_t b, index_t e) { force_body<Continuity, Extras, false>(b, e); }
 #if AWJ_SPH_AVX512
   template <bool Continuity, bool Extras>
-  AWJ_SPH_AVX512_TARGET void force_block_avx512(index_t b, index_t e) { force_body<Continuity, Extras>(b, e); }
+  AWJ_SPH_AVX512_TARGET void force_block_avx512(index_t b, index_t e) { force_body<Continuity, Extras, true>(b, e); }
 #endif
   // dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W_ij (+ laminar viscosity,
   // XSPH sums when Extras; + the continuity rate when Continuity), for both particles of each
   // owned pair of the particles slab_order_[qb, qe) (gravity and eps are applied by force_pass)
-  template <bool Continuity, bool Extras>
+  template <bool Continuity, bool Extras, bool Avx>
   AWJ_SPH_INLINE void force_body(index_t qb, index_t qe) {
-    const real* xf = flat(P_.template span<awj::field::position<Dim>>().data());
-    const real* vf = flat(P_.template span<awj::field::velocity<Dim>>().data());
-    const real* m = P_.template span<awj::field::mass>().data();
-    const real* rho = P_.template span<awj::field::density>().data();
-    const real* c = P_.template span<field::sound_speed>().data();
     point* acc = P_.template span<field::acceleration<Dim>>().data();
     real* af = flat(acc);
     real* drho = P_.template span<field::density_rate>().data();
     point* xs = P_.template span<field::xsph<Dim>>().data();
     real* xsf = flat(xs);
-    const real* nf = nf_.data();
-    const real* ff = ff_.data();
-    const real* irho = irho_.data();
-    const real* pr2 = pr2_.data();
+    const rec8* A = recA_.data();
+    const rec8* B = recB_.data();
     const index_t* off = half_.offsets.data();
     const std::int32_t* nb = half_.indices.data();
     const index_t* order = slab_order_.data();
+    const std::int32_t dummy = static_cast<std::int32_t>(P_.size());
     const real h = s_.h_m, eta2 = 0.01 * h * h, eta2_visc = s_.viscous_eta2_factor * h * h;
     const real alpha_h = s_.alpha * h, nu = s_.kinematic_viscosity_m2_s;
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
+    alignas(64) group a, b;
+    // i's sums per lane (a, XSPH, density rate) and the terms of the j (scattered after each group)
+    alignas(64) real sa0[8], sa1[8], sa2[8], ss0[8], ss1[8], ss2[8], sdr[8];
+    alignas(64) real ja0[8], ja1[8], ja2[8], js0[8], js1[8], js2[8], jdr[8];
     for (index_t q = qb; q < qe; ++q) {
       const index_t i = order[q];
-      const real xi0 = xf[Dim * i], xi1 = xf[Dim * i + 1], xi2 = Dim == 3 ? xf[Dim * i + Dim - 1] : real(0);
-      const real vi0 = vf[Dim * i], vi1 = vf[Dim * i + 1], vi2 = Dim == 3 ? vf[Dim * i + Dim - 1] : real(0);
-      const real rhoi = rho[i], pri = pr2[i], ci = c[i], iri = irho[i], mi = m[i], wi = nf[i];
-      real a0 = 0, a1 = 0, a2 = 0, s0 = 0, s1 = 0, s2 = 0, dri = 0;
-      const index_t k0 = off[i], k1 = off[i + 1];
-#pragma omp simd reduction(+ : a0, a1, a2, s0, s1, s2, dri)
-      for (index_t k = k0; k < k1; ++k) {
-        const std::int32_t j = nb[k];
-        const real fj = ff[j];
-        const real d0 = xi0 - xf[Dim * j], d1 = xi1 - xf[Dim * j + 1], d2 = Dim == 3 ? xi2 - xf[Dim * j + Dim - 1] : real(0);
-        const real vj0 = vf[Dim * j], vj1 = vf[Dim * j + 1], vj2 = Dim == 3 ? vf[Dim * j + Dim - 1] : real(0);
-        const real u0 = vi0 - vj0, u1 = vi1 - vj1, u2 = vi2 - vj2;
-        const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        const real vx = u0 * d0 + u1 * d1 + u2 * d2;
-        const real r = std::sqrt(r2);
-        const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
-        const real rhoj = rho[j];
-        // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division;
-        // symmetric in (i, j), and so is the pressure term: a_j gets +m_i P F x_ij
-        // (c_j loaded and the quotient formed in every lane, then selected: a load under the
-        // condition would be a masked gather, which GCC 12 does not vectorise)
-        const real cj = c[j];
-        const real avq = -alpha_h * (ci + cj) * vx / ((r2 + eta2) * (rhoi + rhoj));
-        const real av = vx < 0 ? avq : real(0);
-        const real P = (pri + pr2[j] + av) * F;
-        const real spi = -m[j] * P, spj = fj * mi * P;
-        a0 += spi * d0;
-        a1 += spi * d1;
-        a2 += spi * d2;
-        af[Dim * j] += spj * d0;
-        af[Dim * j + 1] += spj * d1;
-        if constexpr (Dim == 3) af[Dim * j + Dim - 1] += spj * d2;
-        if constexpr (Extras) {
-          // laminar viscosity (symmetric factor, v_ji = -v_ij) and XSPH (walls not averaged)
-          const real vfac = nu * (iri + irho[j]) * F * r2 / (r2 + eta2_visc);
-          const real svi = m[j] * vfac, svj = -fj * mi * vfac;
-          a0 += svi * u0;
-          a1 += svi * u1;
-          a2 += svi * u2;
-          af[Dim * j] += svj * u0;
-          af[Dim * j + 1] += svj * u1;
-          if constexpr (Dim == 3) af[Dim * j + Dim - 1] += svj * u2;
-          const real wf = r2 > 0 ? kern.W(r, h) / (0.5 * (rhoi + rhoj)) : real(0);
-          const real sxi = -nf[j] * m[j] * wf, sxj = fj * wi * mi * wf;
-          s0 += sxi * u0;
-          s1 += sxi * u1;
-          s2 += sxi * u2;
-          xsf[Dim * j] += sxj * u0;
-          xsf[Dim * j + 1] += sxj * u1;
-          if constexpr (Dim == 3) xsf[Dim * j + Dim - 1] += sxj * u2;
+      const rec8 ai = A[i], bi = B[i];
+      const real xi0 = ai.s[0], xi1 = ai.s[1], xi2 = ai.s[2];
+      const real vi0 = ai.s[3], vi1 = ai.s[4], vi2 = ai.s[5];
+      const real mi = ai.s[6], rhoi = ai.s[7];
+      const real nfi = bi.s[b_nf], pri = bi.s[b_pr2], ci = bi.s[b_c], iri = bi.s[b_irho], voli = bi.s[b_vol];
+      for (int l = 0; l < 8; ++l) {
+        sa0[l] = sa1[l] = sa2[l] = 0;
+        if constexpr (Extras) ss0[l] = ss1[l] = ss2[l] = 0;
+        if constexpr (Continuity) sdr[l] = 0;
+      }
+      const index_t k1 = off[i + 1];
+      for (index_t k = off[i]; k < k1; k += 8) {
+        const int cnt = load_group<Avx>(A, B, nb, k, k1, dummy, a, b);
+#pragma omp simd
+        for (int l = 0; l < 8; ++l) {
+          const real fj = b[b_ff][l], mj = a[6][l], rhoj = a[7][l];
+          const real d0 = xi0 - a[0][l], d1 = xi1 - a[1][l], d2 = Dim == 3 ? xi2 - a[2][l] : real(0);
+          const real vj0 = a[3][l], vj1 = a[4][l], vj2 = Dim == 3 ? a[5][l] : real(0);
+          const real u0 = vi0 - vj0, u1 = vi1 - vj1, u2 = Dim == 3 ? vi2 - vj2 : real(0);
+          const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
+          const real vx = u0 * d0 + u1 * d1 + u2 * d2;
+          const real r = std::sqrt(r2);
+          const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
+          // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division;
+          // symmetric in (i, j), and so is the pressure term: a_j gets +m_i P F x_ij (the quotient
+          // formed in every lane, then selected)
+          const real avq = -alpha_h * (ci + b[b_c][l]) * vx / ((r2 + eta2) * (rhoi + rhoj));
+          const real av = vx < 0 ? avq : real(0);
+          const real P = (pri + b[b_pr2][l] + av) * F;
+          const real spi = -mj * P, spj = fj * mi * P;
+          real ta0 = spi * d0, ta1 = spi * d1, ta2 = spi * d2;
+          real tb0 = spj * d0, tb1 = spj * d1, tb2 = spj * d2;
+          if constexpr (Extras) {
+            // laminar viscosity (symmetric factor, v_ji = -v_ij) and XSPH (walls not averaged)
+            const real vfac = nu * (iri + b[b_irho][l]) * F * r2 / (r2 + eta2_visc);
+            const real svi = mj * vfac, svj = -fj * mi * vfac;
+            ta0 += svi * u0;
+            ta1 += svi * u1;
+            ta2 += svi * u2;
+            tb0 += svj * u0;
+            tb1 += svj * u1;
+            tb2 += svj * u2;
+            const real wf = r2 > 0 ? kern.W(r, h) / (0.5 * (rhoi + rhoj)) : real(0);
+            const real sxi = -b[b_nf][l] * mj * wf, sxj = fj * nfi * mi * wf;
+            ss0[l] += sxi * u0;
+            ss1[l] += sxi * u1;
+            ss2[l] += sxi * u2;
+            js0[l] = sxj * u0;
+            js1[l] = sxj * u1;
+            js2[l] = sxj * u2;
+          }
+          sa0[l] += ta0;
+          sa1[l] += ta1;
+          sa2[l] += ta2;
+          ja0[l] = tb0;
+          ja1[l] = tb1;
+          ja2[l] = tb2;
+          if constexpr (Continuity) {
+            const real nfj = b[b_nf][l];
+            const real vt = (nfi * vi0 - nfj * vj0) * d0 + (nfi * vi1 - nfj * vj1) * d1 + (nfi * vi2 - nfj * vj2) * d2;
+            const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, mj, rhoi, rhoj, voli, b[b_vol][l]);
+            sdr[l] += t.i;
+            jdr[l] = fj * t.j;
+          }
         }
-        if constexpr (Continuity) {
-          const auto t = continuity_pair(dif, dcoef, eta2, {vi0, vi1, vi2}, {vj0, vj1, vj2}, {d0, d1, d2}, r2, F, wi, nf[j], mi, m[j], rhoi,
-                                         rhoj, iri, irho[j]);
-          dri += t.i;
-          drho[j] += fj * t.j;
+        for (int l = 0; l < cnt; ++l) {
+          const index_t j = nb[k + l];
+          af[Dim * j] += ja0[l];
+          af[Dim * j + 1] += ja1[l];
+          if constexpr (Dim == 3) af[Dim * j + Dim - 1] += ja2[l];
+          if constexpr (Extras) {
+            xsf[Dim * j] += js0[l];
+            xsf[Dim * j + 1] += js1[l];
+            if constexpr (Dim == 3) xsf[Dim * j + Dim - 1] += js2[l];
+          }
+          if constexpr (Continuity) drho[j] += jdr[l];
         }
       }
-      const real fi = ff[i];
-      point ai, xsi;
-      ai[0] = a0; ai[1] = a1; xsi[0] = s0; xsi[1] = s1;
-      if constexpr (Dim == 3) { ai[2] = a2; xsi[2] = s2; }
-      acc[i] += fi * ai;
-      xs[i] += fi * xsi;
-      if constexpr (Continuity) drho[i] += fi * dri;
+      const real fi = bi.s[b_ff];
+      point ai_, xsi;
+      ai_[0] = lane_sum(sa0);
+      ai_[1] = lane_sum(sa1);
+      if constexpr (Dim == 3) ai_[2] = lane_sum(sa2);
+      acc[i] += fi * ai_;
+      if constexpr (Extras) {
+        xsi[0] = lane_sum(ss0);
+        xsi[1] = lane_sum(ss1);
+        if constexpr (Dim == 3) xsi[2] = lane_sum(ss2);
+        xs[i] += fi * xsi;
+      }
+      if constexpr (Continuity) drho[i] += fi * lane_sum(sdr);
     }
   }
 
@@ -1458,7 +1570,8 @@ class Solver {
   bool has_outflow_ = false;
   std::vector<char> remove_;
   std::vector<index_t> ghost_src_;
-  std::vector<real> nf_, ff_, irho_, pr2_;  // packed per-particle factors of the pair loops
+  std::vector<real> nf_, ff_;               // per-particle kind factors of the pair loops
+  std::vector<rec8> recA_, recB_;           // the pair loops' records (pack_records)
   neighbour::CSR32 half_;                   // owned half lists within R (build_half_lists)
   neighbour::CSR32 skin_half_;              // the same within (1 + skin) R (Settings::neighbour_skin)
   std::vector<point> x_build_;              // positions at the last skinned build
