@@ -663,32 +663,43 @@ class Solver {
     return m2 < half_skin * half_skin * (1 - 1e-9);
   }
   // half_ = the pairs of skin_half_ now closer than R (list order kept)
-  void filter_half_lists(real R) {
+  void filter_half_lists(real R) { filter_lists<true, false>(skin_half_, half_, R); }
+  // out = the pairs of in closer than R (Distance) and that some pass uses (Kinds): those with a
+  // fluid particle (the pair loops) or with exactly one wall (its state: the other is fluid or
+  // inflow); wall-wall and inflow-inflow pairs have no term. List order kept.
+  template <bool Distance, bool Kinds>
+  void filter_lists(const neighbour::CSR32& in, neighbour::CSR32& out, real R) {
     const index_t n = static_cast<index_t>(P_.size());
     const auto x = P_.template span<awj::field::position<Dim>>();
-    const index_t* off = skin_half_.offsets.data();
-    const std::int32_t* nb = skin_half_.indices.data();
+    const real* nf = nf_.data();
+    const real* ff = ff_.data();
+    const index_t* off = in.offsets.data();
+    const std::int32_t* nb = in.indices.data();
     const real R2 = R * R;
-    half_.offsets.resize(static_cast<std::size_t>(n) + 1);
-    filter_tmp_.resize(skin_half_.indices.size());
-    index_t* hoff = half_.offsets.data();
+    out.offsets.resize(static_cast<std::size_t>(n) + 1);
+    filter_tmp_.resize(in.indices.size());
+    index_t* hoff = out.offsets.data();
     std::int32_t* tmp = filter_tmp_.data();
-    // each row compacted into the scratch at its skinned offset, then packed
+    // each row compacted into the scratch at its input offset, then packed
     hoff[0] = 0;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) {
       const point xi = x[i];
+      const real fi = ff[i], wi = nf[i];
       index_t c = off[i];
       for (index_t k = off[i]; k < off[i + 1]; ++k) {
         const std::int32_t j = nb[k];
         tmp[c] = j;
-        c += (xi - x[j]).squaredNorm() < R2;
+        bool keep = true;
+        if constexpr (Distance) keep = (xi - x[j]).squaredNorm() < R2;
+        if constexpr (Kinds) keep = keep && (fi + ff[j] > 0 || wi != nf[j]);
+        c += keep;
       }
       hoff[i + 1] = c - off[i];
     }
     for (index_t i = 0; i < n; ++i) hoff[i + 1] += hoff[i];
-    half_.indices.resize(static_cast<std::size_t>(hoff[n]));
-    std::int32_t* hidx = half_.indices.data();
+    out.indices.resize(static_cast<std::size_t>(hoff[n]));
+    std::int32_t* hidx = out.indices.data();
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) std::copy(tmp + off[i], tmp + off[i] + (hoff[i + 1] - hoff[i]), hidx + hoff[i]);
   }
@@ -759,6 +770,10 @@ class Solver {
     }
     if (!ghost_src_.empty()) copy_ghost_state();
     if (n_walls_ == 0) return;
+    if (!full_lists_) {
+      wall_states_half();
+      return;
+    }
     const point g = s_.gravity_m_s2;
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) {
@@ -790,6 +805,73 @@ class Solver {
       c[i] = eos_.sound_speed(rho[i]);
     }
     if (!ghost_src_.empty()) copy_ghost_state();
+  }
+
+  // The same wall states from the half lists (no periodic images here): each wall-fluid (or
+  // wall-inflow) pair adds to the wall's sums, from the wall's own list or scattered from the
+  // other's, in the slab colours of the pair loops (no two tasks touch one particle; each sum in
+  // a fixed order for any thread count). Sums per particle: w, p w, rho w d (3), v w (3).
+  void wall_states_half() {
+    const index_t n = static_cast<index_t>(P_.size());
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    auto v = P_.template span<awj::field::velocity<Dim>>();
+    auto rho = P_.template span<awj::field::density>();
+    auto p = P_.template span<awj::field::pressure>();
+    auto c = P_.template span<field::sound_speed>();
+    const auto kd = P_.template span<field::kind>();
+    constexpr std::uint8_t WL = static_cast<std::uint8_t>(kind::wall);
+    const real h = s_.h_m;
+    wsum_.assign(static_cast<std::size_t>(n), wall_sum{});
+    wall_sum* ws = wsum_.data();
+    const index_t* off = half_.offsets.data();
+    const std::int32_t* nb = half_.indices.data();
+    const index_t* order = slab_order_.data();
+    // a source of wall states: fluid or inflow (nf = 1), not a wall
+    const real* nf = nf_.data();
+    auto add = [&](wall_sum& s, index_t wall, index_t src) noexcept {
+      const point d = x[wall] - x[src];
+      const real w = K_.W(d.norm(), h);
+      s.w += w;
+      s.p += p[src] * w;
+      s.rx += rho[src] * w * d;
+      s.v += v[src] * w;
+    };
+    run_slabs([&](index_t qb, index_t qe) {
+      for (index_t q = qb; q < qe; ++q) {
+        const index_t i = order[q];
+        const bool wi = kd[i] == WL;
+        wall_sum si{};
+        for (index_t k = off[i]; k < off[i + 1]; ++k) {
+          const index_t j = nb[k];
+          const bool wj = kd[j] == WL;
+          if (wi && !wj && nf[j] > 0) add(si, i, j);
+          else if (wj && !wi && nf[i] > 0) add(ws[j], j, i);
+        }
+        if (wi) {
+          ws[i].w += si.w;
+          ws[i].p += si.p;
+          ws[i].rx += si.rx;
+          ws[i].v += si.v;
+        }
+      }
+    });
+    const point g = s_.gravity_m_s2;
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (index_t i = 0; i < n; ++i) {
+      if (kd[i] != WL) continue;
+      const wall_sum& s = ws[i];
+      if (s.w > 0) {
+        const real pw = std::max((s.p + g.dot(s.rx)) / s.w, real(0));
+        p[i] = pw;
+        rho[i] = eos_.density(pw);
+        v[i] = -s.v / s.w;
+      } else {
+        p[i] = 0;
+        rho[i] = rho0_;
+        v[i] = point::Zero();
+      }
+      c[i] = eos_.sound_speed(rho[i]);
+    }
   }
 
   // accelerations (and, when Continuity, the density rate in the same pass) of the fluid
@@ -877,8 +959,9 @@ class Solver {
   // particle first in the cell order; the slabs are the search's layers of cells across its
   // slowest axis, the last one, so a pair spans one layer or two neighbouring ones): no full
   // lists, half the distance tests. That needs the last axis to be the slab axis, and nothing
-  // else reading the full lists (the wall states and the summation density do). Otherwise the
-  // full lists csr_ and the derivation of build_half_lists. Both give every pair once with the
+  // else reading the full lists: the summation density does, and so do the wall states with a
+  // periodic axis (without one they are summed over the half lists: wall_states_half). Otherwise
+  // the full lists csr_ and the derivation of build_half_lists. Both give every pair once with the
   // sums of each particle in a fixed order (bit-identical for any thread count).
   void make_half_lists(real radius, neighbour::CSR32& out) {
     if constexpr (requires(const Search& q, neighbour::CSR32& c, std::vector<index_t>& v) {
@@ -888,20 +971,27 @@ class Solver {
                     q.cell_order();
                   }) {
       const index_t n = static_cast<index_t>(P_.size());
-      if (n_walls_ == 0 && s_.density != density_mode::summation && n > 0 && search_.layer_count() <= n + 1) {
+      if ((n_walls_ == 0 || s_.periodic_axis < 0) && s_.density != density_mode::summation && n > 0 && search_.layer_count() <= n + 1) {
         std::array<real, Dim> lo, hi;
         bounding_box(lo, hi);
         if (slab_axis(lo, hi) == Dim - 1) {
-          search_.half_neighbour_lists(radius, out);
+          if (n_walls_ == 0) search_.half_neighbour_lists(radius, out);
+          else {
+            // walls come in layers: most of their pairs are wall-wall ones, which no pass uses
+            search_.half_neighbour_lists(radius, raw_half_);
+            filter_lists<false, true>(raw_half_, out, radius);
+          }
           search_.layer_starts(slab_start_);
           const auto ord = search_.cell_order();
           slab_order_.assign(ord.begin(), ord.end());
+          full_lists_ = false;
           return;
         }
       }
     }
     search_.neighbour_lists(radius, csr_);
     build_half_lists(radius, out);
+    full_lists_ = true;
   }
 
   // slabs across the slab axis of the bounding box, the particles grouped by slab (increasing
@@ -1572,6 +1662,13 @@ class Solver {
   std::vector<index_t> ghost_src_;
   std::vector<real> nf_, ff_;               // per-particle kind factors of the pair loops
   std::vector<rec8> recA_, recB_;           // the pair loops' records (pack_records)
+  struct wall_sum {
+    real w = 0, p = 0;
+    point rx = point::Zero(), v = point::Zero();
+  };
+  std::vector<wall_sum> wsum_;              // wall-state sums (wall_states_half)
+  neighbour::CSR32 raw_half_;               // the search's half lists before the walls' pairs are dropped
+  bool full_lists_ = true;                  // csr_ holds the full lists of this build (else half lists from the search)
   neighbour::CSR32 half_;                   // owned half lists within R (build_half_lists)
   neighbour::CSR32 skin_half_;              // the same within (1 + skin) R (Settings::neighbour_skin)
   std::vector<point> x_build_;              // positions at the last skinned build
