@@ -1125,30 +1125,42 @@ class Solver {
     A[n] = rec8{{1e30, 1e30, Dim == 3 ? 1e30 : 0, 0, 0, 0, 0, 1}};
     B[n] = rec8{{0, 0, 0, 0, 0, 0, 0, 0}};
   }
-  // the records of the neighbours nb[k, k + 8) (the dummy n past k1) transposed into ta[slot][lane]
-  // and tb[slot][lane]; returns how many are real. With AVX-512: 8 row loads and an 8 x 8
-  // transpose in 24 shuffles per record (GCC does not form it from the scalar copy).
-  using group = real[8][8];
+  // The records of the neighbours nb[k, k + 8) (the dummy n past k1), read as g(slot, lane).
+  // AVX-512: 8 row loads and an 8 x 8 transpose into lanes, 24 shuffles per record (soa_group;
+  // GCC does not form it from a scalar copy, and from a copy of whole records its cost model
+  // chose 4-lane vectors). Portable: the whole records copied (aos_group), which GCC turns into
+  // loads and shuffles for the vector width it has; a scalar transpose cost 6-9 s more compile
+  // time per translation unit.
+  struct soa_group {
+    alignas(64) real v[8][8];
+    AWJ_SPH_INLINE real operator()(int c, int l) const noexcept { return v[c][l]; }
+  };
+  struct aos_group {
+    rec8 r[8];
+    AWJ_SPH_INLINE real operator()(int c, int l) const noexcept { return r[l].s[c]; }
+  };
+  template <bool Avx>
+  using group_t = std::conditional_t<Avx, soa_group, aos_group>;
   template <bool Avx>
   AWJ_SPH_INLINE static int load_group(const rec8* A, const rec8* B, const std::int32_t* nb, index_t k, index_t k1, std::int32_t dummy,
-                                       group& ta, group& tb) noexcept {
+                                       group_t<Avx>& ta, group_t<Avx>& tb) noexcept {
     const int cnt = static_cast<int>(std::min<index_t>(8, k1 - k));
     std::int32_t js[8];
     for (int l = 0; l < 8; ++l) js[l] = l < cnt ? nb[k + l] : dummy;
-#if AWJ_SPH_AVX512
     if constexpr (Avx) {
-      transpose8(A, js, ta);
-      transpose8(B, js, tb);
-      return cnt;
-    }
+#if AWJ_SPH_AVX512
+      transpose8(A, js, ta.v);
+      transpose8(B, js, tb.v);
 #endif
-    for (int l = 0; l < 8; ++l)
-      for (int c = 0; c < 8; ++c) {
-        ta[c][l] = A[js[l]].s[c];
-        tb[c][l] = B[js[l]].s[c];
+    } else {
+      for (int l = 0; l < 8; ++l) {
+        ta.r[l] = A[js[l]];
+        tb.r[l] = B[js[l]];
       }
+    }
     return cnt;
   }
+  using group = real[8][8];
 #if AWJ_SPH_AVX512
   AWJ_SPH_AVX512_TARGET static void transpose8(const rec8* R, const std::int32_t (&js)[8], group& t) noexcept {
     // (the maskz forms with a full mask: the plain ones pass an undefined source that GCC 12
@@ -1198,7 +1210,8 @@ class Solver {
 
   void continuity_block(index_t b, index_t e) {
 #if AWJ_SPH_AVX512
-    if (use_avx512()) { continuity_block_avx512(b, e); return; }
+    if constexpr (Dim == 3)
+      if (use_avx512()) { continuity_block_avx512(b, e); return; }
 #endif
     continuity_generic(b, e);
   }
@@ -1222,7 +1235,7 @@ class Solver {
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
-    alignas(64) group a, b;
+    group_t<Avx> a, b;
     alignas(64) real acc[8], tj[8];
     for (index_t q = qb; q < qe; ++q) {
       const index_t i = order[q];
@@ -1236,15 +1249,15 @@ class Solver {
         const int cnt = load_group<Avx>(A, B, nb, k, k1, dummy, a, b);
 #pragma omp simd
         for (int l = 0; l < 8; ++l) {
-          const real d0 = xi0 - a[0][l], d1 = xi1 - a[1][l], d2 = Dim == 3 ? xi2 - a[2][l] : real(0);
-          const real nfj = b[b_nf][l];
-          const real vt = (wvi0 - nfj * a[3][l]) * d0 + (wvi1 - nfj * a[4][l]) * d1 + (Dim == 3 ? (wvi2 - nfj * a[5][l]) * d2 : real(0));
+          const real d0 = xi0 - a(0, l), d1 = xi1 - a(1, l), d2 = Dim == 3 ? xi2 - a(2, l) : real(0);
+          const real nfj = b(b_nf, l);
+          const real vt = (wvi0 - nfj * a(3, l)) * d0 + (wvi1 - nfj * a(4, l)) * d1 + (Dim == 3 ? (wvi2 - nfj * a(5, l)) * d2 : real(0));
           const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
           const real r = std::sqrt(r2);
           const real F = sph::grad_factor(kern, r > 0 ? r : real(1e-300), h);
-          const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, a[6][l], rhoi, a[7][l], voli, b[b_vol][l]);
+          const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, a(6, l), rhoi, a(7, l), voli, b(b_vol, l));
           acc[l] += t.i;
-          tj[l] = b[b_ff][l] * t.j;
+          tj[l] = b(b_ff, l) * t.j;
         }
         for (int l = 0; l < cnt; ++l) drho[nb[k + l]] += tj[l];
       }
@@ -1292,7 +1305,8 @@ class Solver {
   template <bool Continuity, bool Extras>
   void force_block(index_t b, index_t e) {
 #if AWJ_SPH_AVX512
-    if (use_avx512()) { force_block_avx512<Continuity, Extras>(b, e); return; }
+    if constexpr (Dim == 3)
+      if (use_avx512()) { force_block_avx512<Continuity, Extras>(b, e); return; }
 #endif
     force_generic<Continuity, Extras>(b, e);
   }
@@ -1323,7 +1337,7 @@ class Solver {
     const real dcoef = D::enabled ? 2 * diff_.delta() * h * c0_ : 0;
     const K kern = K_;
     const D dif = diff_;
-    alignas(64) group a, b;
+    group_t<Avx> a, b;
     // i's sums per lane (a, XSPH, density rate) and the terms of the j (scattered after each group)
     alignas(64) real sa0[8], sa1[8], sa2[8], ss0[8], ss1[8], ss2[8], sdr[8];
     alignas(64) real ja0[8], ja1[8], ja2[8], js0[8], js1[8], js2[8], jdr[8];
@@ -1344,9 +1358,9 @@ class Solver {
         const int cnt = load_group<Avx>(A, B, nb, k, k1, dummy, a, b);
 #pragma omp simd
         for (int l = 0; l < 8; ++l) {
-          const real fj = b[b_ff][l], mj = a[6][l], rhoj = a[7][l];
-          const real d0 = xi0 - a[0][l], d1 = xi1 - a[1][l], d2 = Dim == 3 ? xi2 - a[2][l] : real(0);
-          const real vj0 = a[3][l], vj1 = a[4][l], vj2 = Dim == 3 ? a[5][l] : real(0);
+          const real fj = b(b_ff, l), mj = a(6, l), rhoj = a(7, l);
+          const real d0 = xi0 - a(0, l), d1 = xi1 - a(1, l), d2 = Dim == 3 ? xi2 - a(2, l) : real(0);
+          const real vj0 = a(3, l), vj1 = a(4, l), vj2 = Dim == 3 ? a(5, l) : real(0);
           const real u0 = vi0 - vj0, u1 = vi1 - vj1, u2 = Dim == 3 ? vi2 - vj2 : real(0);
           const real r2 = d0 * d0 + d1 * d1 + d2 * d2;
           const real vx = u0 * d0 + u1 * d1 + u2 * d2;
@@ -1355,15 +1369,15 @@ class Solver {
           // Monaghan (1992): -alpha cbar mu / rhobar with mu = h v.x / (r^2 + eta^2), one division;
           // symmetric in (i, j), and so is the pressure term: a_j gets +m_i P F x_ij (the quotient
           // formed in every lane, then selected)
-          const real avq = -alpha_h * (ci + b[b_c][l]) * vx / ((r2 + eta2) * (rhoi + rhoj));
+          const real avq = -alpha_h * (ci + b(b_c, l)) * vx / ((r2 + eta2) * (rhoi + rhoj));
           const real av = vx < 0 ? avq : real(0);
-          const real P = (pri + b[b_pr2][l] + av) * F;
+          const real P = (pri + b(b_pr2, l) + av) * F;
           const real spi = -mj * P, spj = fj * mi * P;
           real ta0 = spi * d0, ta1 = spi * d1, ta2 = spi * d2;
           real tb0 = spj * d0, tb1 = spj * d1, tb2 = spj * d2;
           if constexpr (Extras) {
             // laminar viscosity (symmetric factor, v_ji = -v_ij) and XSPH (walls not averaged)
-            const real vfac = nu * (iri + b[b_irho][l]) * F * r2 / (r2 + eta2_visc);
+            const real vfac = nu * (iri + b(b_irho, l)) * F * r2 / (r2 + eta2_visc);
             const real svi = mj * vfac, svj = -fj * mi * vfac;
             ta0 += svi * u0;
             ta1 += svi * u1;
@@ -1372,7 +1386,7 @@ class Solver {
             tb1 += svj * u1;
             tb2 += svj * u2;
             const real wf = r2 > 0 ? kern.W(r, h) / (0.5 * (rhoi + rhoj)) : real(0);
-            const real sxi = -b[b_nf][l] * mj * wf, sxj = fj * nfi * mi * wf;
+            const real sxi = -b(b_nf, l) * mj * wf, sxj = fj * nfi * mi * wf;
             ss0[l] += sxi * u0;
             ss1[l] += sxi * u1;
             ss2[l] += sxi * u2;
@@ -1387,9 +1401,9 @@ class Solver {
           ja1[l] = tb1;
           ja2[l] = tb2;
           if constexpr (Continuity) {
-            const real nfj = b[b_nf][l];
+            const real nfj = b(b_nf, l);
             const real vt = (nfi * vi0 - nfj * vj0) * d0 + (nfi * vi1 - nfj * vj1) * d1 + (nfi * vi2 - nfj * vj2) * d2;
-            const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, mj, rhoi, rhoj, voli, b[b_vol][l]);
+            const auto t = continuity_pair(dif, dcoef, eta2, vt, {d0, d1, d2}, r2, F, mi, mj, rhoi, rhoj, voli, b(b_vol, l));
             sdr[l] += t.i;
             jdr[l] = fj * t.j;
           }
