@@ -210,6 +210,11 @@ class NozzleTracker {
 /// with check_established, at a position z with t * speed < z - z_source, met water that was
 /// already in the domain when the stage began (an initial fill, not the stage's own inflow): it is
 /// flagged before_established.
+///
+/// Response to the first water (response_time_s > 0): the grain's axial and radial velocity
+/// (about the z axis) response_time_s after its first contact, next to its speed at the contact:
+/// what that water did to it (a grain carried by a 600 m/s stream gains hundreds of m/s in a few
+/// us, one bounced off a jet's surface a few m/s and moves away from the axis; docs/coupling.md).
 struct first_water_record {
   std::uint8_t stage = 0;           ///< 0: no water met yet; else the stage tag at the first contact
   bool before_established = false;  ///< the first contact met the stage's initial fill (above)
@@ -218,11 +223,16 @@ struct first_water_record {
   float z_m = 0;                    ///< axial position of the first contact
   float r_m = 0;                    ///< its distance from the axis
   float crossing_speed_m_s = 0;     ///< |v| at the first crossing of the plane
+  bool responded = false;           ///< the response below has been recorded
+  float first_speed_m_s = 0;        ///< |v| at the first contact
+  float response_axial_m_s = 0;     ///< v_z response_time_s after the first contact
+  float response_radial_m_s = 0;    ///< v . (x, y) / r then (> 0: away from the axis)
 };
 struct first_water_params {
   real z_source_m = 0;         ///< where the water enters (orifice exit)
   real water_speed_m_s = 0;    ///< its speed (for the established-water rule; > 0)
   real z_plane_m = 0;          ///< plane z = const whose first crossing (towards +z) is recorded
+  real response_time_s = 0;    ///< when to record the response to the first water (0: never)
 };
 
 template <class InWater>
@@ -230,6 +240,7 @@ class FirstWaterMarker {
  public:
   FirstWaterMarker(InWater in_water, first_water_params p) : in_water_(std::move(in_water)), p_(p) {
     require_positive("water_speed_m_s", p_.water_speed_m_s);
+    require_in_range("response_time_s", p_.response_time_s, 0.0, 1.0);
   }
   /// Contacts from now on carry `tag` (1-255); t_start_s: the simulation time at which the stage
   /// begins; check_established: apply the established-water rule in this stage.
@@ -252,6 +263,15 @@ class FirstWaterMarker {
         r.t_s = static_cast<float>(t);
         r.z_m = static_cast<float>(x[i].z());
         r.r_m = static_cast<float>(std::hypot(x[i].x(), x[i].y()));
+        r.first_speed_m_s = static_cast<float>(v[i].norm());
+      }
+      // t and t_s are both times into the current stage: a first contact too close to the end of
+      // its stage gets no response (the next stage's clock starts again)
+      if (r.stage != 0 && !r.responded && p_.response_time_s > 0 && r.stage == tag_ && t - r.t_s >= p_.response_time_s) {
+        const real rr = std::hypot(x[i].x(), x[i].y());
+        r.responded = true;
+        r.response_axial_m_s = static_cast<float>(v[i].z());
+        r.response_radial_m_s = static_cast<float>(rr > 0 ? (v[i].x() * x[i].x() + v[i].y() * x[i].y()) / rr : 0.0);
       }
       if (r.crossing_stage == 0 && x[i].z() > p_.z_plane_m) {
         r.crossing_stage = tag_;

@@ -100,7 +100,9 @@ TEST_CASE("coupling: the first-water marker records the stage of each grain's fi
   const awj::id_t late = d.add_grain(vec3(2e-3, 0, -2e-3), vec3(0, 0, 100), 90e-6, 4100);     // enters at 20 us: 15 us into stage 2
   const awj::id_t dry = d.add_grain(vec3(3e-3, 0, -5e-3), vec3(0, 0, -10), 90e-6, 4100);      // moves away, never wet
   auto water = [](const vec3& x) { return x.z() > 0; };
-  coupling::FirstWaterMarker<decltype(water)> mark(water, {-1e-3, 100.0, 1e-3});
+  // the response 6 us after the first contact: early (6 us) gets one; in0 (0 us) does not, its
+  // stage 1 ends at 5 us; late (20 us) does not, the run ends at 25 us
+  coupling::FirstWaterMarker<decltype(water)> mark(water, {-1e-3, 100.0, 1e-3, 6e-6});
   CHECK_THROWS_AS(mark.begin_stage(0, 0, false), awj::invalid_argument);
   mark.begin_stage(1, 0, false);
   Simulation sim(none{}, std::move(d), none{}, std::move(mark));
@@ -128,6 +130,14 @@ TEST_CASE("coupling: the first-water marker records the stage of each grain's fi
   CHECK(within_a_step_of(r2.t_s, 20e-6 - t0));
   CHECK(r2.crossing_stage == 0);  // at 25 us it is at z = 0.5 mm, short of the plane
   CHECK(r3.stage == 0);
+  // the response to the first water: the velocity 6 us after the contact (ballistic here)
+  CHECK_FALSE(r0.responded);
+  CHECK(r1.responded);
+  CHECK(r1.first_speed_m_s == doctest::Approx(100.0).epsilon(1e-6));
+  CHECK(r1.response_axial_m_s == doctest::Approx(100.0).epsilon(1e-6));
+  CHECK(r1.response_radial_m_s == doctest::Approx(0.0));  // at x = 1 mm moving along z
+  CHECK_FALSE(r2.responded);  // 20 + 6 us > 25 us
+  CHECK_FALSE(r3.responded);
   CHECK(m.count(2, true) == 1);
   CHECK(m.count(2, false) == 1);
   CHECK(m.count(1, false) == 1);
