@@ -61,7 +61,7 @@ int main(int argc, char** argv) try {
   // window with grains in the jet measured in docs/validation.md, nozzle section: 350 us took
   // 687 s of CPU in all)
   c.two_way_us = args.number("--two-way-us", 250.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
-  c.tail_us = args.number("--tail-us", 300.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
+  c.tail_us = args.number("--tail-us", 800.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
   c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});
   c.two_way_walls = args.text("--two-way-walls", "cone-tube", "two-way: SPH wall particles on the cone and the window's tube, the tube only, or none",

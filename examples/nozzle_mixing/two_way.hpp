@@ -152,7 +152,7 @@ inline double smallest_grain_dt(const dem::injector_options& io, double jet_spee
 }
 
 struct two_way_options {
-  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 300;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 800;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
   double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
@@ -184,6 +184,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   const dem::injector_options io = garnet_feed(c, nz);
   const double dt_cap = smallest_grain_dt(io, j.speed_m_s);
   const double contact_reach = 0.5 * io.sizes.max_diameter_m + 0.5e-6 * o.dx_um;  // largest grain radius + the penalty's dx/2
+  constexpr double response_time_s = 5e-6;
 
   wear::WearMap<wear::Finnie1960> wear(walls, wear::Finnie1960(units::GPa(c.flow_stress_GPa)));
   coupling::nozzle_tracker_params tp;
@@ -230,7 +231,10 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // the window are counted (two_way.grains_near_axis_above_inflow): there the model has no water.
   const double z_in = std::max<double>(nz.z_chamber_top_m, o.inflow_mm * 1e-3);
   if (!(z_in < nz.z_tube_start_m)) throw invalid_argument("--two-way-inflow-mm", o.inflow_mm, "< the tube entrance, " + io::csv_table::format(units::to_mm(nz.z_tube_start_m)) + " mm");
-  Marker mark0(in_water_test{&ws, contact_reach}, {z_in, j.speed_m_s, nz.z_tube_start_m});
+  // the response to the first water, 5 us after the contact: the one-way rung's drag ODE at the
+  // jet speed (Schiller-Naumann, C_d = 0.44, 180 um garnet) takes a grain at rest to 343 m/s in
+  // 5 us; a grain bounced off a coherent jet's surface gains a few m/s (docs/coupling.md)
+  Marker mark0(in_water_test{&ws, contact_reach}, {z_in, j.speed_m_s, nz.z_tube_start_m, response_time_s});
   mark0.begin_stage(stage_spinup, 0, false);
   Simulation simA(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)), OneWay(field, {}),
                   Tracker(wear, in_water_test{&ws, contact_reach}, tp), std::move(mark0));
@@ -522,6 +526,31 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
     }
     tw.set("grains_by_first_water", cnt);
     tw.set("exits_by_first_water_m_s", ex);
+    {
+      // what the first water did to the grains: axial speed and radial speed (> 0: away from the
+      // axis) 5 us after the first contact, by the water met (the one-way jet or the SPH water)
+      std::vector<double> ax[first_water_groups], rad[first_water_groups];
+      long long away[first_water_groups] = {};
+      for (awj::id_t gid = 0; gid < n_ids; ++gid) {
+        const auto r = marker.record(gid);
+        if (!r.responded) continue;
+        const int k = static_cast<int>(group_of(r));
+        ax[k].push_back(r.response_axial_m_s);
+        rad[k].push_back(r.response_radial_m_s);
+        away[k] += r.response_radial_m_s > 0 ? 1 : 0;
+      }
+      io::json_object rs;
+      rs.set("response_time_us", units::to_us(response_time_s));
+      rs.set("drag_ode_speed_from_rest_m_s", 343.0);
+      for (int k = 0; k < first_water_groups; ++k) {
+        if (ax[k].empty()) continue;
+        io::json_object g;
+        g.set("axial_speed_m_s", to_json(describe(ax[k]))).set("radial_speed_m_s", to_json(describe(rad[k])));
+        g.set("moving_away_from_axis", away[k]);
+        rs.set(names[k], g);
+      }
+      tw.set("response_to_first_water", rs);
+    }
     io::json_object en;
     en.set("all", to_json(describe(entry_all))).set("class_a", to_json(describe(entry_a))).set("class_b", to_json(describe(entry_b)));
     tw.set("tube_entry_speed_of_two_way_grains_m_s", en);
@@ -552,8 +581,11 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
     // class, the phase and speed of its tube entry, and its exit speed (NaN: not exited)
     // first_water: 0 never, 1 one-way spin-up, 2 SPH prefill, 3 SPH (two-way: wet and into the
     // tube in the window), 4 SPH, then still in the chamber when the window closed, 5 one-way tail;
-    // class: 0 unknown, 1 a, 2 b; tube_entry_stage: 0 not entered, 1 spin-up, 2 window, 3 tail
-    io::csv_table fw({"grain_id", "first_water", "t_first_us", "z_first_mm", "r_first_mm", "class", "tube_entry_stage", "tube_entry_speed_m_s", "exit_speed_m_s"});
+    // class: 0 unknown, 1 a, 2 b; tube_entry_stage: 0 not entered, 1 spin-up, 2 window, 3 tail;
+    // then its speed at the first contact and its axial and radial (> 0: away from the axis)
+    // velocity 5 us later (NaN: not recorded, e.g. its stage ended first)
+    io::csv_table fw({"grain_id", "first_water", "t_first_us", "z_first_mm", "r_first_mm", "class", "tube_entry_stage", "tube_entry_speed_m_s", "exit_speed_m_s",
+                      "speed_at_first_water_m_s", "axial_speed_5us_after_m_s", "radial_speed_5us_after_m_s"});
     std::vector<double> exit_speed(static_cast<std::size_t>(n_ids), NAN);
     for (const auto& e : tracker.exits())
       if (e.id < exit_speed.size()) exit_speed[static_cast<std::size_t>(e.id)] = e.speed_m_s;
@@ -563,7 +595,9 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
       const bool met = r.stage != 0;
       fw.row({static_cast<double>(gid), static_cast<double>(group_of(r)), met ? stage_start_us[r.stage] + units::to_us(r.t_s) : NAN,
               met ? units::to_mm(r.z_m) : NAN, met ? units::to_mm(r.r_m) : NAN, static_cast<double>(tracker.grain_class_of(gid)), static_cast<double>(r.crossing_stage),
-              r.crossing_stage ? static_cast<double>(r.crossing_speed_m_s) : NAN, exit_speed[static_cast<std::size_t>(gid)]});
+              r.crossing_stage ? static_cast<double>(r.crossing_speed_m_s) : NAN, exit_speed[static_cast<std::size_t>(gid)],
+              met ? static_cast<double>(r.first_speed_m_s) : NAN, r.responded ? static_cast<double>(r.response_axial_m_s) : NAN,
+              r.responded ? static_cast<double>(r.response_radial_m_s) : NAN});
     }
     fw.save(out / "first_water.csv");
   }
