@@ -750,13 +750,10 @@ class Solver {
   // pressures from the EOS, then the wall states (Adami et al. 2012, eq. 27-28, wall at rest)
   void pressure_pass() {
     const index_t n = static_cast<index_t>(P_.size());
-    const auto x = P_.template span<awj::field::position<Dim>>();
-    auto v = P_.template span<awj::field::velocity<Dim>>();
-    auto rho = P_.template span<awj::field::density>();
+    const auto rho = P_.template span<awj::field::density>();
     auto p = P_.template span<awj::field::pressure>();
     auto c = P_.template span<field::sound_speed>();
     const auto kd = P_.template span<field::kind>();
-    const real h = s_.h_m;
     const auto* off = csr_.offsets.data();
     const auto* nb = csr_.indices.data();
     constexpr std::uint8_t FL = static_cast<std::uint8_t>(kind::fluid), WL = static_cast<std::uint8_t>(kind::wall),
@@ -774,37 +771,51 @@ class Solver {
       wall_states_half();
       return;
     }
-    const point g = s_.gravity_m_s2;
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
     for (index_t i = 0; i < n; ++i) {
       if (kd[i] != WL) continue;
-      real sw = 0, sp = 0;
-      point sv = point::Zero(), srx = point::Zero();
+      wall_sum s{};
       for (index_t k = off[i]; k < off[i + 1]; ++k) {
         const index_t j = nb[k];
         const std::uint8_t kj = source_kind(kd, j);
-        if (kj != FL && kj != IN) continue;
-        const point d = x[i] - x[j];
-        const real w = K_.W(d.norm(), h);
-        sw += w;
-        sp += p[j] * w;
-        srx += rho[j] * w * d;
-        sv += v[j] * w;
+        if (kj == FL || kj == IN) add_to_wall(s, i, j);
       }
-      if (sw > 0) {
-        // negative wall pressures are cut at zero so that walls never pull the fluid
-        const real pw = std::max((sp + g.dot(srx)) / sw, real(0));
-        p[i] = pw;
-        rho[i] = eos_.density(pw);
-        v[i] = -sv / sw;  // no-slip image 2 v_wall - v_fluid with v_wall = 0 (used by the viscous terms)
-      } else {
-        p[i] = 0;
-        rho[i] = rho0_;
-        v[i] = point::Zero();
-      }
-      c[i] = eos_.sound_speed(rho[i]);
+      set_wall_state(i, s);
     }
     if (!ghost_src_.empty()) copy_ghost_state();
+  }
+  // the sums of a wall's state: w, p w, rho w d (3), v w (3) over its fluid and inflow neighbours
+  struct wall_sum {
+    real w = 0, p = 0;
+    point rx = point::Zero(), v = point::Zero();
+  };
+  AWJ_SPH_INLINE void add_to_wall(wall_sum& s, index_t wall, index_t src) const noexcept {
+    const auto x = P_.template span<awj::field::position<Dim>>();
+    const point d = x[wall] - x[src];
+    const real w = K_.W(d.norm(), s_.h_m);
+    s.w += w;
+    s.p += P_.template span<awj::field::pressure>()[src] * w;
+    s.rx += P_.template span<awj::field::density>()[src] * w * d;
+    s.v += P_.template span<awj::field::velocity<Dim>>()[src] * w;
+  }
+  // Adami et al. (2012), eq. 27-28 with the wall at rest
+  void set_wall_state(index_t i, const wall_sum& s) {
+    auto v = P_.template span<awj::field::velocity<Dim>>();
+    auto rho = P_.template span<awj::field::density>();
+    auto p = P_.template span<awj::field::pressure>();
+    auto c = P_.template span<field::sound_speed>();
+    if (s.w > 0) {
+      // negative wall pressures are cut at zero so that walls never pull the fluid
+      const real pw = std::max((s.p + s_.gravity_m_s2.dot(s.rx)) / s.w, real(0));
+      p[i] = pw;
+      rho[i] = eos_.density(pw);
+      v[i] = -s.v / s.w;  // no-slip image 2 v_wall - v_fluid with v_wall = 0 (used by the viscous terms)
+    } else {
+      p[i] = 0;
+      rho[i] = rho0_;
+      v[i] = point::Zero();
+    }
+    c[i] = eos_.sound_speed(rho[i]);
   }
 
   // The same wall states from the half lists (no periodic images here): each wall-fluid (or
@@ -813,29 +824,14 @@ class Solver {
   // a fixed order for any thread count). Sums per particle: w, p w, rho w d (3), v w (3).
   void wall_states_half() {
     const index_t n = static_cast<index_t>(P_.size());
-    const auto x = P_.template span<awj::field::position<Dim>>();
-    auto v = P_.template span<awj::field::velocity<Dim>>();
-    auto rho = P_.template span<awj::field::density>();
-    auto p = P_.template span<awj::field::pressure>();
-    auto c = P_.template span<field::sound_speed>();
     const auto kd = P_.template span<field::kind>();
     constexpr std::uint8_t WL = static_cast<std::uint8_t>(kind::wall);
-    const real h = s_.h_m;
     wsum_.assign(static_cast<std::size_t>(n), wall_sum{});
     wall_sum* ws = wsum_.data();
     const index_t* off = half_.offsets.data();
     const std::int32_t* nb = half_.indices.data();
     const index_t* order = slab_order_.data();
-    // a source of wall states: fluid or inflow (nf = 1), not a wall
-    const real* nf = nf_.data();
-    auto add = [&](wall_sum& s, index_t wall, index_t src) noexcept {
-      const point d = x[wall] - x[src];
-      const real w = K_.W(d.norm(), h);
-      s.w += w;
-      s.p += p[src] * w;
-      s.rx += rho[src] * w * d;
-      s.v += v[src] * w;
-    };
+    const real* nf = nf_.data();  // 1 for a source of wall states (fluid or inflow), 0 for walls
     run_slabs([&](index_t qb, index_t qe) {
       for (index_t q = qb; q < qe; ++q) {
         const index_t i = order[q];
@@ -844,8 +840,8 @@ class Solver {
         for (index_t k = off[i]; k < off[i + 1]; ++k) {
           const index_t j = nb[k];
           const bool wj = kd[j] == WL;
-          if (wi && !wj && nf[j] > 0) add(si, i, j);
-          else if (wj && !wi && nf[i] > 0) add(ws[j], j, i);
+          if (wi && !wj && nf[j] > 0) add_to_wall(si, i, j);
+          else if (wj && !wi && nf[i] > 0) add_to_wall(ws[j], j, i);
         }
         if (wi) {
           ws[i].w += si.w;
@@ -855,23 +851,9 @@ class Solver {
         }
       }
     });
-    const point g = s_.gravity_m_s2;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (index_t i = 0; i < n; ++i) {
-      if (kd[i] != WL) continue;
-      const wall_sum& s = ws[i];
-      if (s.w > 0) {
-        const real pw = std::max((s.p + g.dot(s.rx)) / s.w, real(0));
-        p[i] = pw;
-        rho[i] = eos_.density(pw);
-        v[i] = -s.v / s.w;
-      } else {
-        p[i] = 0;
-        rho[i] = rho0_;
-        v[i] = point::Zero();
-      }
-      c[i] = eos_.sound_speed(rho[i]);
-    }
+    for (index_t i = 0; i < n; ++i)
+      if (kd[i] == WL) set_wall_state(i, ws[i]);
   }
 
   // accelerations (and, when Continuity, the density rate in the same pass) of the fluid
@@ -1676,10 +1658,6 @@ class Solver {
   std::vector<index_t> ghost_src_;
   std::vector<real> nf_, ff_;               // per-particle kind factors of the pair loops
   std::vector<rec8> recA_, recB_;           // the pair loops' records (pack_records)
-  struct wall_sum {
-    real w = 0, p = 0;
-    point rx = point::Zero(), v = point::Zero();
-  };
   std::vector<wall_sum> wsum_;              // wall-state sums (wall_states_half)
   neighbour::CSR32 raw_half_;               // the search's half lists before the walls' pairs are dropped
   bool full_lists_ = true;                  // csr_ holds the full lists of this build (else half lists from the search)
