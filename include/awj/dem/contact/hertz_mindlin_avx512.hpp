@@ -165,6 +165,9 @@ AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::in
 /// deeper than max_frac of the smaller radius (index_t max when none).
 /// U = 2 (two batches interleaved) measured no faster than U = 1: the loop is bound by
 /// instruction throughput, not by latency.
+/// Prefetch distance of the neighbours' records in the vector contact loop (contacts).
+inline constexpr index_t neighbour_prefetch = 32;
+
 template <int U>
 AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in, index_t b, index_t e) noexcept {
 #define AWJ_DEM_FOR_U _Pragma("GCC unroll 4") for (int u = 0; u < U; ++u)
@@ -202,6 +205,17 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
         gj = pj;
         gi = pi;
       }
+      // the neighbours' records of the batch four ahead (both lines of each 96-byte record): the
+      // profile (perf, one thread) put a fifth of the loop's samples on these loads, which no
+      // hardware prefetcher predicts; measured (alternated runs, 2 threads, the bed of
+      // docs/performance.md): 9.2-11.0 -> 6.6-9.3 ms per step; 16 ahead gave the same, 64 and
+      // 128 less
+      if (k + 8 + neighbour_prefetch <= in.contacts)
+        for (int q = 0; q < 8; ++q) {
+          const double* rp = P + 12 * static_cast<std::ptrdiff_t>(in.nb[k + neighbour_prefetch + q]);
+          __builtin_prefetch(rp);
+          __builtin_prefetch(rp + 11);
+        }
       const grains8 J = load_grains8(P, gj), I = load_grains8(P, gi);
       d0[u] = sub(I.x0, J.x0);
       d1[u] = sub(I.x1, J.x1);
