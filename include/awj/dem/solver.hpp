@@ -12,11 +12,14 @@
 // - Verlet neighbour lists with a skin: full lists from the search (radius 2 R_max + skin, then
 //   R_i + R_j + skin per pair), kept as half lists (each pair once, owned by the grain of lower
 //   id), rebuilt when a grain has moved more than half the skin, when grains are added or removed.
-//   The owner evaluates the contact, adds its side and stores the other side per contact; a second
-//   pass gathers those per grain (reverse lists): no atomics, every sum in a fixed order, results
-//   independent of the thread count. Hertz-Mindlin without rolling resistance runs an AVX-512 loop
-//   (eight contacts per instruction over blocks of simd_block owners, contact/hertz_mindlin_avx512.hpp)
-//   when the CPU has it; each owner then sums its contacts' outputs in list order.
+//   The owner evaluates the contact. Threads take contiguous chunks of owners; a contact adds its
+//   force and n x F straight into the accumulators of its grains that are local (all of their
+//   contacts are done by their own thread: all but the grains near a chunk boundary), and is
+//   stored per contact for the others, which are summed from the reverse lists after a barrier.
+//   No atomics, and every grain sums its contacts in increasing contact index from zero on either
+//   path: results independent of the thread count. Hertz-Mindlin without rolling resistance runs
+//   an AVX-512 loop (eight contacts per instruction, contact/hertz_mindlin_avx512.hpp) when the
+//   CPU has it.
 // - Contact history per contact (the owner's view), aligned with the half lists; on a rebuild it
 //   is carried over by grain ids (so it survives list rebuilds and any reordering of the store),
 //   zeroed when a contact opens, kept only while the grains touch. The laws rotate it into the
@@ -41,6 +44,9 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "../core/errors.hpp"
 #include "../core/soa.hpp"
@@ -65,6 +71,23 @@ inline constexpr index_t parallel_min_grains = 1024;
 inline constexpr index_t simd_block = 64;
 /// Prefetch distance (reverse-list entries) of the gather of the other sides of the contacts.
 inline constexpr index_t reverse_prefetch = 32;
+
+namespace detail {
+inline int dem_team_size() noexcept {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+inline int dem_thread_id() noexcept {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+}  // namespace detail
 
 namespace grain_field {
 struct angular_velocity { using type = vec3; static constexpr const char* name = "angular_velocity"; };
@@ -270,6 +293,14 @@ class Solver {
 
  private:
   /// compute_forces(); packed: the packed grain state was written by kick_drift_pack() of this step.
+  ///
+  /// Accumulation (session 6): the threads take contiguous chunks of owners. A grain all of whose
+  /// contacts (as owner and as the other side) have their owner in its own thread's chunk is
+  /// "local" (all but the grains near a chunk boundary); each contact adds its force and lever
+  /// straight into the accumulators of its local grains, in contact order. For a grain that is not
+  /// local the contact is stored (cout_) and summed after the barrier, in the same contact order.
+  /// So every grain's sum runs over its contacts in increasing contact index, from zero, whatever
+  /// the thread count and path: the same bits with any number of threads.
   void evaluate_forces(real dt_s, bool packed) {
     ensure_lists();
     const index_t n = static_cast<index_t>(g_.size());
@@ -288,15 +319,29 @@ class Solver {
       packed_.resize(static_cast<std::size_t>(n));
       packed = false;
     }
+    // per-grain accumulators, all zero between calls (each is reset when its grain is finished)
+    if (acc_.size() != static_cast<std::size_t>(n) || !acc_clean_) {
+      acc_.assign(static_cast<std::size_t>(n), contact_out{});
+      if constexpr (rolling) accm_.assign(static_cast<std::size_t>(n), vec3::Zero());
+    }
+    acc_clean_ = false;
+    if (local_.size() != static_cast<std::size_t>(n)) {
+      local_.resize(static_cast<std::size_t>(n));
+      local_team_ = 0;
+    }
     packed_grain* pk = packed_.data();
     const index_t* off = hoff_.data();
     const std::int32_t* nb = nb32_.data();
+    [[maybe_unused]] const std::int32_t* own = hown_.data();
     const index_t* roff = roff_.data();
     const std::int32_t* rk = rk_.data();
     contact_history* hist = hist_.data();
     char* touch = touching_.data();
     contact_out* out = cout_.data();
     vec3* cm_out = rolling ? croll_.data() : nullptr;
+    contact_out* acc = acc_.data();
+    vec3* accm = rolling ? accm_.data() : nullptr;
+    char* local = local_.data();
     const bool walls = wall_count_ > 0;
     pending_count_.assign(walls ? static_cast<std::size_t>(n) : 0, 0);
     if (walls) pending_.resize(static_cast<std::size_t>(n) * max_wall_contacts);
@@ -308,88 +353,139 @@ class Solver {
     const bool simd = simd_capable && opt_.use_simd && detail::dem_cpu_has_avx512();
     detail::hm_batch_input batch{};
     if constexpr (simd_capable) {
-      batch = {reinterpret_cast<const double*>(pk), nb, hown_.data(), reinterpret_cast<double*>(hist), touch,
-               reinterpret_cast<double*>(out), {img.half[0], img.half[1], img.half[2]}, {img.length[0], img.length[1], img.length[2]},
-               static_cast<index_t>(hnb_.size()), dt_s, max_frac, law_.kernel()};
+      batch = {reinterpret_cast<const double*>(pk),
+               nb,
+               own,
+               reinterpret_cast<double*>(hist),
+               touch,
+               reinterpret_cast<double*>(out),
+               reinterpret_cast<double*>(acc),
+               local,
+               {img.half[0], img.half[1], img.half[2]},
+               {img.length[0], img.length[1], img.length[2]},
+               static_cast<index_t>(hnb_.size()),
+               dt_s,
+               max_frac,
+               law_.kernel()};
     }
 #else
     constexpr bool simd = false;
 #endif
     const index_t blocks = (n + simd_block - 1) / simd_block;
     const index_t rtotal = roff[n];
-    const index_t* rlo = rlo_.data();
     const index_t* rhi = rhi_.data();
+    const index_t* rlo = rlo_.data();
     done_.resize(static_cast<std::size_t>(n));
     char* done = done_.data();
-    // the other side of grain j's contacts (those it is not the owner of), gathered in reverse-list
-    // order onto the owner side already in f[j], tq[j]
+    // one contact's outputs (force on the owner, n x F, rolling torque on the owner) to the
+    // accumulators of its local grains, and to cout_ when one of them is not local (the vector
+    // loop does the same per lane)
+    auto emit = [&](index_t k, index_t i, index_t j, const vec3& F, const vec3& lever, const vec3& M) {
+      const bool li = local[i] != 0, lj = local[j] != 0;
+      if (li) {
+        acc[i].force_N += F;
+        acc[i].lever += lever;
+        if constexpr (rolling) accm[i] += M;
+      }
+      if (lj) {
+        acc[j].force_N += vec3(vec3::Zero() - F);
+        acc[j].lever += lever;
+        if constexpr (rolling) accm[j] += vec3(vec3::Zero() - M);
+      }
+      if (!(li && lj)) {
+        out[k] = {F, lever, {0, 0}};
+        if constexpr (rolling) cm_out[k] = M;
+      }
+    };
+    // grain j's force and torque: its contact sum plus its wall part (already in f[j], tq[j] or
+    // given), the same operations on either path
+    auto finish = [&](index_t j, const contact_out& c, const vec3& cm, const vec3& fw, const vec3& tw) {
+      f[j] = c.force_N + fw;
+      if constexpr (rolling)
+        tq[j] = vec3(-pk[j].r * c.lever + cm) + tw;
+      else
+        tq[j] = vec3(-pk[j].r * c.lever) + tw;
+    };
+    // a grain that is not local: its contacts from cout_ in increasing contact index (the reverse
+    // entries before its own list, its own list, the reverse entries after it)
     auto gather = [&](index_t j) {
-      const index_t b = roff[j], e = roff[j + 1];
-      if (b == e) return;
-      vec3 fj = f[j], tj = tq[j], lj = vec3::Zero();
-      for (index_t q = b; q < e; ++q) {
+      contact_out c{};
+      vec3 cm = vec3::Zero();
+      const index_t ob = off[j], oe = off[j + 1];
+      auto own_part = [&] {
+        for (index_t k = ob; k < oe; ++k) {
+          c.force_N += out[k].force_N;
+          c.lever += out[k].lever;
+          if constexpr (rolling) cm += cm_out[k];
+        }
+      };
+      bool owned = false;
+      for (index_t q = roff[j]; q < roff[j + 1]; ++q) {
         // the owners of far contacts (the previous plane of a bed) wrote them a while ago: fetch
         // ahead (rk is read in order)
         if (q + reverse_prefetch < rtotal) __builtin_prefetch(out + rk[q + reverse_prefetch]);
         const index_t k = rk[q];
-        fj -= out[k].force_N;
-        lj += out[k].lever;
-        if constexpr (rolling) tj -= cm_out[k];
+        if (!owned && k > ob) {
+          own_part();
+          owned = true;
+        }
+        c.force_N += vec3(vec3::Zero() - out[k].force_N);
+        c.lever += out[k].lever;
+        if constexpr (rolling) cm += vec3(vec3::Zero() - cm_out[k]);
       }
-      f[j] = fj;
-      tq[j] = tj - pk[j].r * lj;
+      if (!owned) own_part();
+      finish(j, c, cm, f[j], tq[j]);
     };
+    auto finish_local = [&](index_t j, const vec3& fw, const vec3& tw) {
+      if constexpr (rolling) {
+        finish(j, acc[j], accm[j], fw, tw);
+        accm[j] = vec3::Zero();
+      } else {
+        finish(j, acc[j], vec3::Zero(), fw, tw);
+      }
+      acc[j] = contact_out{};
+    };
+    int team_used = 1;
 #pragma omp parallel if (n >= parallel_min_grains)
     {
-      if (!packed) {
-#pragma omp for schedule(static)
-        for (index_t i = 0; i < n; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+      // contiguous chunks of blocks, one per thread, in order
+      const int nth = detail::dem_team_size(), tid = detail::dem_thread_id();
+      const index_t b0 = blocks * tid / nth, b1 = blocks * (tid + 1) / nth;
+      const index_t g0 = std::min(n, b0 * simd_block), g1 = std::min(n, b1 * simd_block);
+      if (tid == 0) team_used = nth;
+      // which grains are local: depends on the lists and the team only (kept between steps)
+      if (local_team_ != nth) {
+        for (index_t g = g0; g < g1; ++g) local[g] = (rlo[g] >= g0 && rhi[g] < g1) ? 1 : 0;
       }
-      // Blocks of simd_block owners: their contacts (the vector loop, lanes filled across owners,
-      // then each owner's sums in list order; or the portable loop per owner), their walls, then
-      // the gather of the block's grains whose other sides all come from owners this thread has
-      // already done (from the start of its chunk to the end of this block): the outputs are
-      // still in cache. The others wait for the pass after the barrier. Each grain's sums are the
-      // same whichever pass takes it: the same bits with any thread count.
-      index_t first = -1;  // the first grain of this thread's chunk (static: one chunk in order)
-#pragma omp for schedule(static) reduction(min : bad) reduction(+ : impacts)
-      for (index_t blk = 0; blk < blocks; ++blk) {
+      if (!packed)
+        for (index_t i = g0; i < g1; ++i) pk[i] = {x[i], rad[i], v[i], mass[i], w[i], 0};
+#pragma omp barrier
+      // Blocks of simd_block owners: their contacts (the vector loop, lanes filled across owners;
+      // or the portable loop per owner), their walls, then the grains of the block whose contacts
+      // are all done: local ones whose highest owner is in this or an earlier block of the chunk.
+      // The others wait for the pass after the barrier.
+      index_t bad_t = std::numeric_limits<index_t>::max(), impacts_t = 0;
+      for (index_t blk = b0; blk < b1; ++blk) {
         const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
-        if (first < 0) first = ib;
         if (simd) {
 #if AWJ_DEM_AVX512
-          if constexpr (simd_capable) bad = std::min(bad, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
+          if constexpr (simd_capable) bad_t = std::min(bad_t, detail::hm_contacts_avx512<1>(batch, off[ib], off[ie]));
 #endif
-          for (index_t i = ib; i < ie; ++i) {
-            vec3 fi = vec3::Zero(), li = vec3::Zero();
-            for (index_t k = off[i]; k < off[i + 1]; ++k) {
-              fi += out[k].force_N;
-              li += out[k].lever;
-            }
-            vec3 ti = -pk[i].r * li;
-            bool too_deep = false;
-            if (walls) impacts += wall_forces(i, pk[i].x, pk[i].v, pk[i].w, pk[i].r, pk[i].m, dt_s, slots[i], fi, ti, too_deep);
-            f[i] = fi;
-            tq[i] = ti;
-            if (too_deep) bad = std::min(bad, i);
-          }
         } else {
           for (index_t i = ib; i < ie; ++i) {
             const packed_grain gi = pk[i];
             const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
             const real ri = gi.r, mi = gi.m;
-            vec3 fi = vec3::Zero(), ti = vec3::Zero();
-            bool too_deep = false;
             for (index_t k = off[i]; k < off[i + 1]; ++k) {
-              const packed_grain& gj = pk[nb[k]];
+              const index_t j = nb[k];
+              const packed_grain& gj = pk[j];
               vec3 d = xi - gj.x;
               img.apply(d);
               const real rj = gj.r, rs = ri + rj;
               const real r2 = d.squaredNorm();
               if (r2 >= rs * rs) {
                 touch[k] = 0;
-                out[k] = contact_out{};
-                if constexpr (rolling) cm_out[k] = vec3::Zero();
+                emit(k, i, j, vec3::Zero(), vec3::Zero(), vec3::Zero());
                 continue;
               }
               if (!touch[k]) {
@@ -399,7 +495,7 @@ class Solver {
               const real dist = std::sqrt(r2);
               const vec3 nrm = dist > 0 ? vec3(d * (1 / dist)) : vec3::UnitX();
               const real overlap = rs - dist;
-              if (overlap > max_frac * std::min(ri, rj)) too_deep = true;
+              if (overlap > max_frac * std::min(ri, rj)) bad_t = std::min(bad_t, i);
               const real mj = gj.m, ms = mi + mj;
               const real inv = 1 / (rs * ms);  // one division for R* and m*
               contact_state c{overlap,
@@ -413,35 +509,49 @@ class Solver {
               if constexpr (rolling) c.rolling_inertia_kg_m2 = 1 / (1 / (1.4 * mi * ri * ri) + 1 / (1.4 * mj * rj * rj));
               const contact_force cf = law_.force(c, hist[k].law);
               const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
-              fi += cf.force_N;
-              ti -= ri * lever;
-              out[k] = {cf.force_N, lever, {0, 0}};
-              if constexpr (rolling) {
-                const vec3 m = rolling_.torque(c, cf, hist[k].rolling);
-                ti += m;
-                cm_out[k] = m;
-              }
+              if constexpr (rolling)
+                emit(k, i, j, cf.force_N, lever, rolling_.torque(c, cf, hist[k].rolling));
+              else
+                emit(k, i, j, cf.force_N, lever, vec3::Zero());
             }
-            if (walls) {
-              const int nimp = wall_forces(i, xi, vi, wi, ri, mi, dt_s, slots[i], fi, ti, too_deep);
-              impacts += nimp;
-            }
-            f[i] = fi;
-            tq[i] = ti;
-            if (too_deep) bad = std::min(bad, i);
           }
         }
         for (index_t j = ib; j < ie; ++j) {
-          const bool ready = rlo[j] >= first && rhi[j] < ie;
+          vec3 fw = vec3::Zero(), tw = vec3::Zero();
+          if (walls) {
+            const packed_grain& gj = pk[j];
+            bool too_deep = false;
+            impacts_t += wall_forces(j, gj.x, gj.v, gj.w, gj.r, gj.m, dt_s, slots[j], fw, tw, too_deep);
+            if (too_deep) bad_t = std::min(bad_t, j);
+          }
+          const bool ready = local[j] && rhi[j] < ie;
           done[j] = ready ? 1 : 0;
-          if (ready) gather(j);
+          if (ready) {
+            finish_local(j, fw, tw);
+          } else {
+            f[j] = fw;  // the wall part until the pass below
+            tq[j] = tw;
+          }
         }
       }
-      // the grains with an owner outside the chunk (another thread's, or a later block)
+#pragma omp critical(awj_dem_forces)
+      {
+        bad = std::min(bad, bad_t);
+        impacts += impacts_t;
+      }
+#pragma omp barrier
+      // the grains whose contacts were not all done in their block
 #pragma omp for schedule(dynamic, 1024)
       for (index_t j = 0; j < n; ++j)
-        if (!done[j]) gather(j);
+        if (!done[j]) {
+          if (local[j])
+            finish_local(j, f[j], tq[j]);
+          else
+            gather(j);
+        }
     }
+    local_team_ = team_used;
+    acc_clean_ = true;
     if (bad != std::numeric_limits<index_t>::max()) throw_overlap(bad);
     if (impacts > 0) collect_impacts();
     forces_valid_ = true;
@@ -799,6 +909,7 @@ class Solver {
       }
     cout_.resize(p);
     if constexpr (!std::is_same_v<Rolling, NoRolling>) croll_.resize(p);
+    local_team_ = 0;  // the local grains depend on the lists
   }
 
   void rebuild() {
@@ -935,6 +1046,11 @@ class Solver {
   std::vector<packed_grain> packed_;
   std::vector<contact_out> cout_;
   std::vector<vec3> croll_;  // per contact: rolling torque on the owner
+  std::vector<contact_out> acc_;  // per grain: the sums of its contacts' force and n x F so far
+  std::vector<vec3> accm_;        // per grain: the sum of its contacts' rolling torques so far
+  std::vector<char> local_;       // per grain: all its contacts are done by its own thread
+  int local_team_ = 0;            // the team size local_ was set for (0: to be set)
+  bool acc_clean_ = true;         // every accumulator is zero
   std::vector<index_t> id_index_;
   std::vector<contact_history> hist_, old_hist_;
   std::vector<char> touching_, old_touch_;

@@ -178,7 +178,8 @@ TEST_CASE("dem: contact history survives list rebuilds and reordering of the gra
 
 TEST_CASE("dem: results do not depend on the thread count") {
 #ifdef _OPENMP
-  // Each grain sums its own contacts in its own list order: the same bits with 1 or 2 threads.
+  // Each grain sums its contacts in increasing contact index from zero, by accumulation when its
+  // thread does all of them, else after the barrier: the same bits with 1 or 2 threads.
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     const elastic_material mat{1e7, 0.3};
@@ -188,7 +189,10 @@ TEST_CASE("dem: results do not depend on the thread count") {
     dem::Solver<HertzMindlin, dem::ElasticPlasticSpringDashpot> s(law, law, dem::ElasticPlasticSpringDashpot(0.1, 0.3), o);
     fill_gas(s, 11, 1e-3, 4000, 0.2, 5);
     for (int k = 0; k < 100; ++k) s.step(2e-6);
-    return std::vector<vec3>(s.velocities().begin(), s.velocities().end());
+    // velocities and spins (the torques sum the same contacts as the forces)
+    std::vector<vec3> r(s.velocities().begin(), s.velocities().end());
+    r.insert(r.end(), s.angular_velocities().begin(), s.angular_velocities().end());
+    return r;
   };
   // the same without rolling resistance (the vector Hertz-Mindlin loop when the CPU has it)
   auto run_hm = [](int threads) {
@@ -200,13 +204,15 @@ TEST_CASE("dem: results do not depend on the thread count") {
     dem::Solver<HertzMindlin> s(law, law, dem::NoRolling{}, o);
     fill_gas(s, 11, 1e-3, 4000, 0.2, 5);
     for (int k = 0; k < 50; ++k) s.step(2e-6);
-    return std::vector<vec3>(s.velocities().begin(), s.velocities().end());
+    std::vector<vec3> r(s.velocities().begin(), s.velocities().end());
+    r.insert(r.end(), s.angular_velocities().begin(), s.angular_velocities().end());
+    return r;
   };
   const int before = omp_get_max_threads();
   const auto one = run(1), two = run(2);
   const auto hm_one = run_hm(1), hm_two = run_hm(2);
   omp_set_num_threads(before);
-  REQUIRE(one.size() >= static_cast<std::size_t>(dem::parallel_min_grains));
+  REQUIRE(one.size() / 2 >= static_cast<std::size_t>(dem::parallel_min_grains));
   bool same = true;
   for (std::size_t i = 0; i < one.size(); ++i) same = same && one[i] == two[i];
   CHECK(same);

@@ -47,6 +47,8 @@ struct hm_batch_input {
   double* hist;            ///< tangential spring, 3 doubles per contact
   char* touch;             ///< 1 while the contact is closed
   double* out;             ///< per contact, 8 doubles (one 64-byte line): force on the owner, n x F, 0, 0
+  double* acc;             ///< per grain, 8 doubles (64-byte aligned): the sums of force and n x F so far
+  const char* local;       ///< per grain: 1 when its contacts all go to acc (else to out)
   double half[3];          ///< minimum image: half box lengths (infinite on open axes)
   double length[3];
   index_t contacts;        ///< entries of the half lists (the prefetch stays inside them)
@@ -160,8 +162,9 @@ AWJ_DEM_AVX512_TARGET inline grains8 load_grains8(const double* P, const std::in
 /// Contacts [b, e) of the half lists, any owners (flat: lanes are filled across grains), U
 /// batches of eight per iteration written phase by phase (U batches' gathers issue before any of
 /// their arithmetic, so their memory latencies and their sqrt/div chains overlap instead of
-/// following one another). Stores per contact the force on the owner and n x F (one 64-byte record
-/// in out); the owners' sums are the caller's. Returns the lowest owner index with a contact
+/// following one another). Adds per contact the force on the owner and n x F to the accumulators
+/// of its local grains (the other side: -F, n x F), and stores them in out (one 64-byte record)
+/// when a grain is not local (the solver's evaluate_forces explains which are). Returns the lowest owner index with a contact
 /// deeper than max_frac of the smaller radius (index_t max when none).
 /// U = 2 (two batches interleaved) measured no faster than U = 1: the loop is bound by
 /// instruction throughput, not by latency.
@@ -299,6 +302,7 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
         __builtin_prefetch(in.hist + 3 * (k + 64));
         __builtin_prefetch(in.hist + 3 * (k + 64) + 8);
         __builtin_prefetch(in.hist + 3 * (k + 64) + 16);
+        for (int q = 0; q < 8; ++q) __builtin_prefetch(in.acc + 8 * static_cast<std::ptrdiff_t>(in.nb[k + 64 + q]), 1);
       }
       const __mmask8 fresh = static_cast<__mmask8>(on[u] & ~was[u]);
       __m512d s0, s1, s2;
@@ -366,7 +370,21 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       const __m512d l2 = _mm512_maskz_mov_pd(on[u], sub(mul(n0[u], F1), mul(n1[u], F0)));
       __m512d rec[8];
       transpose8(F0, F1, F2, l0, l1, l2, zero, zero, rec);
-      for (int q = 0; q < cnt[u]; ++q) _mm512_store_pd(in.out + 8 * (k + q), rec[q]);
+      // to the accumulators of the lane's local grains (the other side gets -F and the same n x F),
+      // and to out when either grain is not local; lane by lane, in contact order
+      for (int q = 0; q < cnt[u]; ++q) {
+        const std::int32_t i = in.own[k + q], j = in.nb[k + q];
+        const bool li = in.local[i] != 0, lj = in.local[j] != 0;
+        if (li) {
+          double* a = in.acc + 8 * static_cast<std::ptrdiff_t>(i);
+          _mm512_store_pd(a, add(_mm512_load_pd(a), rec[q]));
+        }
+        if (lj) {
+          double* a = in.acc + 8 * static_cast<std::ptrdiff_t>(j);
+          _mm512_store_pd(a, add(_mm512_load_pd(a), _mm512_mask_sub_pd(rec[q], 0x07, zero, rec[q])));
+        }
+        if (!(li && lj)) _mm512_store_pd(in.out + 8 * (k + q), rec[q]);
+      }
     }
   }
   return bad;
