@@ -274,8 +274,7 @@ class Solver {
     if (wall_count_ > 0) move_walls(dt_s);
     ensure_lists();  // a rebuild neither moves nor reorders grains: the packed state stays valid
     current_time_ = time_ + dt_s;
-    evaluate_forces(dt_s, true);
-    kick_check(0.5 * dt_s);
+    evaluate_forces(dt_s, true, 0.5 * dt_s);  // with the second half kick and the finiteness check
     time_ += dt_s;
     ++step_;
   }
@@ -288,7 +287,7 @@ class Solver {
   /// the lever part n x F, the rolling torque). A second pass gathers those per grain in a fixed
   /// order (its reverse list). No grain is written by two threads, no atomics, and every sum has
   /// the same order with any thread count.
-  void compute_forces(real dt_s) { evaluate_forces(dt_s, false); }
+  void compute_forces(real dt_s) { evaluate_forces(dt_s, false, 0); }
 
 
  private:
@@ -301,7 +300,12 @@ class Solver {
   /// local the contact is stored (cout_) and summed after the barrier, in the same contact order.
   /// So every grain's sum runs over its contacts in increasing contact index, from zero, whatever
   /// the thread count and path: the same bits with any number of threads.
-  void evaluate_forces(real dt_s, bool packed) {
+  ///
+  /// kick_h > 0 (step()): each grain also gets the second half kick by kick_h as soon as its force
+  /// and torque are final (while they are in cache), and the check that its position, velocity and
+  /// spin are finite (a sum of them is non-finite when a term is; the rare overflow of a sum of
+  /// finite terms is sorted out by throw_nonfinite()).
+  void evaluate_forces(real dt_s, bool packed, real kick_h) {
     ensure_lists();
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
@@ -399,12 +403,20 @@ class Solver {
     };
     // grain j's force and torque: its contact sum plus its wall part (already in f[j], tq[j] or
     // given), the same operations on either path
+    const half_kick kick = kicker();
+    index_t nonfinite = std::numeric_limits<index_t>::max();  // lowest index of a grain with a non-finite state
     auto finish = [&](index_t j, const contact_out& c, const vec3& cm, const vec3& fw, const vec3& tw) {
       f[j] = c.force_N + fw;
       if constexpr (rolling)
         tq[j] = vec3(-pk[j].r * c.lever + cm) + tw;
       else
         tq[j] = vec3(-pk[j].r * c.lever) + tw;
+      if (kick_h > 0) {
+        vec3 vj, wj;
+        kick(j, kick_h, vj, wj);
+        if (!std::isfinite((pk[j].x.sum() + vj.sum()) + wj.sum())) return false;
+      }
+      return true;
     };
     // a grain that is not local: its contacts from cout_ in increasing contact index (the reverse
     // entries before its own list, its own list, the reverse entries after it)
@@ -434,16 +446,18 @@ class Solver {
         if constexpr (rolling) cm += vec3(vec3::Zero() - cm_out[k]);
       }
       if (!owned) own_part();
-      finish(j, c, cm, f[j], tq[j]);
+      return finish(j, c, cm, f[j], tq[j]);
     };
     auto finish_local = [&](index_t j, const vec3& fw, const vec3& tw) {
+      bool ok;
       if constexpr (rolling) {
-        finish(j, acc[j], accm[j], fw, tw);
+        ok = finish(j, acc[j], accm[j], fw, tw);
         accm[j] = vec3::Zero();
       } else {
-        finish(j, acc[j], vec3::Zero(), fw, tw);
+        ok = finish(j, acc[j], vec3::Zero(), fw, tw);
       }
       acc[j] = contact_out{};
+      return ok;
     };
     int team_used = 1;
 #pragma omp parallel if (n >= parallel_min_grains)
@@ -464,7 +478,7 @@ class Solver {
       // or the portable loop per owner), their walls, then the grains of the block whose contacts
       // are all done: local ones whose highest owner is in this or an earlier block of the chunk.
       // The others wait for the pass after the barrier.
-      index_t bad_t = std::numeric_limits<index_t>::max(), impacts_t = 0;
+      index_t bad_t = std::numeric_limits<index_t>::max(), impacts_t = 0, nonfinite_t = std::numeric_limits<index_t>::max();
       for (index_t blk = b0; blk < b1; ++blk) {
         const index_t ib = blk * simd_block, ie = std::min(n, ib + simd_block);
         if (simd) {
@@ -527,7 +541,7 @@ class Solver {
           const bool ready = local[j] && rhi[j] < ie;
           done[j] = ready ? 1 : 0;
           if (ready) {
-            finish_local(j, fw, tw);
+            if (!finish_local(j, fw, tw)) nonfinite_t = std::min(nonfinite_t, j);
           } else {
             f[j] = fw;  // the wall part until the pass below
             tq[j] = tw;
@@ -541,20 +555,21 @@ class Solver {
       }
 #pragma omp barrier
       // the grains whose contacts were not all done in their block
-#pragma omp for schedule(dynamic, 1024)
+#pragma omp for schedule(dynamic, 1024) reduction(min : nonfinite)
       for (index_t j = 0; j < n; ++j)
         if (!done[j]) {
-          if (local[j])
-            finish_local(j, f[j], tq[j]);
-          else
-            gather(j);
+          const bool ok = local[j] ? finish_local(j, f[j], tq[j]) : gather(j);
+          if (!ok) nonfinite = std::min(nonfinite, j);
         }
+#pragma omp critical(awj_dem_forces)
+      nonfinite = std::min(nonfinite, nonfinite_t);
     }
     local_team_ = team_used;
     acc_clean_ = true;
     if (bad != std::numeric_limits<index_t>::max()) throw_overlap(bad);
     if (impacts > 0) collect_impacts();
     forces_valid_ = true;
+    if (nonfinite != std::numeric_limits<index_t>::max()) throw_nonfinite(nonfinite);
   }
 
  public:
@@ -730,23 +745,13 @@ class Solver {
     if (!have_ref || 4 * maxd2 > skin_ * skin_) lists_dirty_ = true;
   }
 
-  /// Second half kick and the finiteness check, in one pass.
-  void kick_check(real h) {
+  /// From grain i on, the first grain with a non-finite position, velocity or spin, as an
+  /// instability_error (none: only sums of huge finite values overflowed in the check).
+  void throw_nonfinite(index_t bad) {
     const index_t n = static_cast<index_t>(g_.size());
     const auto x = std::as_const(g_).template span<position>();
-    const half_kick kick = kicker();
-    const auto v = kick.v;
-    const auto w = kick.w;
-    index_t bad = std::numeric_limits<index_t>::max();
-#pragma omp parallel for schedule(static) reduction(min : bad) if (n >= parallel_min_grains)
-    for (index_t i = 0; i < n; ++i) {
-      vec3 vi, wi;
-      kick(i, h, vi, wi);
-      // a sum is non-finite when a term is (Eigen's allFinite() is not inlined here); the rare
-      // overflow of a sum of finite terms is then sorted out below by allFinite()
-      if (!std::isfinite((x[i].sum() + vi.sum()) + wi.sum())) bad = std::min(bad, i);
-    }
-    if (bad == std::numeric_limits<index_t>::max()) return;
+    const auto v = std::as_const(g_).template span<velocity>();
+    const auto w = std::as_const(g_).template span<grain_field::angular_velocity>();
     for (; bad < n && x[bad].allFinite() && v[bad].allFinite() && w[bad].allFinite(); ++bad) {
     }
     if (bad == n) return;  // only sums of huge finite values overflowed
