@@ -377,19 +377,26 @@ class Solver {
 #endif
     const index_t blocks = (n + simd_block - 1) / simd_block;
     const index_t rtotal = roff[n];
+    const index_t ptotal = off[n];
+    constexpr index_t portable_prefetch = 16;
     const index_t* rhi = rhi_.data();
     const index_t* rlo = rlo_.data();
     done_.resize(static_cast<std::size_t>(n));
     char* done = done_.data();
     // one contact's outputs (force on the owner, n x F, rolling torque on the owner) to the
-    // accumulators of its local grains, and to cout_ when one of them is not local (the vector
-    // loop does the same per lane)
-    auto emit = [&](index_t k, index_t i, index_t j, const vec3& F, const vec3& lever, const vec3& M) {
-      const bool li = local[i] != 0, lj = local[j] != 0;
+    // accumulators of its local grains (the owner's, oi, held in registers over its list: the same
+    // additions in the same order), and to cout_ when one of them is not local (the vector loop
+    // does the same per lane)
+    struct owner_sums {
+      contact_out c;
+      vec3 m;
+    };
+    auto emit = [&](index_t k, bool li, owner_sums& oi, index_t j, const vec3& F, const vec3& lever, const vec3& M) {
+      const bool lj = local[j] != 0;
       if (li) {
-        acc[i].force_N += F;
-        acc[i].lever += lever;
-        if constexpr (rolling) accm[i] += M;
+        oi.c.force_N += F;
+        oi.c.lever += lever;
+        if constexpr (rolling) oi.m += M;
       }
       if (lj) {
         acc[j].force_N += vec3(vec3::Zero() - F);
@@ -490,7 +497,16 @@ class Solver {
             const packed_grain gi = pk[i];
             const vec3 xi = gi.x, vi = gi.v, wi = gi.w;
             const real ri = gi.r, mi = gi.m;
+            const bool li = local[i] != 0;
+            owner_sums oi{acc[i], rolling ? accm[i] : vec3(vec3::Zero())};
             for (index_t k = off[i]; k < off[i + 1]; ++k) {
+              // the accumulator and the record of the neighbour 16 contacts ahead (as in the vector
+              // loop: no hardware prefetcher predicts them)
+              if (k + portable_prefetch < ptotal) {
+                const index_t ja = nb[k + portable_prefetch];
+                __builtin_prefetch(acc + ja, 1);
+                __builtin_prefetch(pk + ja);
+              }
               const index_t j = nb[k];
               const packed_grain& gj = pk[j];
               vec3 d = xi - gj.x;
@@ -499,7 +515,7 @@ class Solver {
               const real r2 = d.squaredNorm();
               if (r2 >= rs * rs) {
                 touch[k] = 0;
-                emit(k, i, j, vec3::Zero(), vec3::Zero(), vec3::Zero());
+                emit(k, li, oi, j, vec3::Zero(), vec3::Zero(), vec3::Zero());
                 continue;
               }
               if (!touch[k]) {
@@ -524,9 +540,13 @@ class Solver {
               const contact_force cf = law_.force(c, hist[k].law);
               const vec3 lever = nrm.cross(cf.force_N);  // torque on i: -ri n x F; on j: -rj n x F
               if constexpr (rolling)
-                emit(k, i, j, cf.force_N, lever, rolling_.torque(c, cf, hist[k].rolling));
+                emit(k, li, oi, j, cf.force_N, lever, rolling_.torque(c, cf, hist[k].rolling));
               else
-                emit(k, i, j, cf.force_N, lever, vec3::Zero());
+                emit(k, li, oi, j, cf.force_N, lever, vec3::Zero());
+            }
+            if (li) {
+              acc[i] = oi.c;
+              if constexpr (rolling) accm[i] = oi.m;
             }
           }
         }
