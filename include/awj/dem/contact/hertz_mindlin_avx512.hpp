@@ -211,7 +211,7 @@ AWJ_DEM_AVX512_TARGET inline index_t hm_contacts_avx512(const hm_batch_input& in
       // the neighbours' records of the batch four ahead (both lines of each 96-byte record): the
       // profile (perf, one thread) put a fifth of the loop's samples on these loads, which no
       // hardware prefetcher predicts; measured (alternated runs, 2 threads, the bed of
-      // docs/performance.md): 9.2-11.0 -> 6.6-9.3 ms per step; 16 ahead gave the same, 64 and
+      // docs/performance.md): 8.7-11.0 -> 6.6-9.4 ms per step; 16 ahead gave the same, 64 and
       // 128 less
       if (k + 8 + neighbour_prefetch <= in.contacts)
         for (int q = 0; q < 8; ++q) {
