@@ -174,6 +174,93 @@ inline void size_breakdown(io::json_object& s, const Exits& exits) {
   s.set("exit_speed_by_diameter_m_s", by);
 }
 
+// ---- where the nozzle wears most (both DEM rungs)
+// The deepest single face is the extreme of a few impacts (1-6 per face in a 2 ms run) and moves
+// between the cone's last row and the tube from run to run; the summary's max_wear_* fields are
+// therefore the deepest axial band (WearMap::deepest_band), which pools a whole ring of faces
+// (tens of impacts). 0.5 mm: at least one whole row of the default mesh's faces (0.27 mm on the
+// cone, 0.33 mm on the tube at 48 segments) and narrower than the 1.3 mm gap between the cone's
+// last row and the ring 1.8 mm down the bore that grains leaving the cone's lip strike
+// (docs/validation.md, nozzle section). The chamber, cone and tube are banded; the side inlet
+// (not a surface of revolution about the axis) and the orifice are not.
+inline constexpr double wear_band_m = 0.5e-3;
+inline std::vector<int> wear_band_regions() { return {geometry::Nozzle::chamber, geometry::Nozzle::cone, geometry::Nozzle::tube}; }
+
+struct wear_state {
+  wear::axial_band band;
+  index_t deepest_face = -1;  ///< -1: no wear
+  double deepest_face_depth_m = 0;
+};
+template <class Map>
+wear_state wear_now(const Map& wear, const geometry::TriangleMesh& walls) {
+  wear_state w;
+  w.band = wear.deepest_band(wear_band_m, wear_band_regions());
+  const auto d = wear.depths_m();
+  for (index_t f = 0; f < walls.num_faces(); ++f)
+    if (d[static_cast<std::size_t>(f)] > w.deepest_face_depth_m) w.deepest_face_depth_m = d[static_cast<std::size_t>(f)], w.deepest_face = f;
+  return w;
+}
+inline std::string region_name(const geometry::TriangleMesh& walls, int r) {
+  return r >= 0 && r < static_cast<int>(walls.region_names.size()) ? walls.region_names[static_cast<std::size_t>(r)] : std::string("none");
+}
+/// The summary's wear fields: max_wear_* from the deepest band, the deepest face beside it.
+template <class Map>
+std::string wear_summary(io::json_object& s, const Map& wear, const geometry::TriangleMesh& walls) {
+  const wear_state w = wear_now(wear, walls);
+  const bool worn = w.band.region >= 0;
+  s.set("max_wear_region", region_name(walls, w.band.region));
+  s.set("max_wear_axial_position_mm", worn ? units::to_mm(w.band.z_centroid_m) : NAN);
+  s.set("max_wear_depth_m", w.band.mean_depth_m);
+  io::json_object b;
+  b.set("estimator", "the 0.5 mm axial band of the chamber, cone and tube walls with the largest mean depth (removed volume / area)");
+  b.set("z_from_mm", worn ? units::to_mm(w.band.z_lo_m) : NAN).set("z_to_mm", worn ? units::to_mm(w.band.z_hi_m) : NAN);
+  b.set("mean_depth_m", w.band.mean_depth_m).set("deepest_face_in_band_m", w.band.max_depth_m);
+  b.set("impacts", w.band.impacts).set("faces", w.band.faces);
+  s.set("max_wear_band", b);
+  io::json_object f;
+  f.set("region", w.deepest_face >= 0 ? region_name(walls, walls.region_of(w.deepest_face)) : std::string("none"));
+  f.set("axial_position_mm", w.deepest_face >= 0 ? units::to_mm(walls.centroid(w.deepest_face).z()) : NAN);
+  f.set("depth_m", w.deepest_face_depth_m).set("impacts", w.deepest_face >= 0 ? wear.impacts(w.deepest_face) : 0LL);
+  s.set("deepest_face", f);
+  s.set("wall_impacts", wear.total_impacts());
+  return region_name(walls, w.band.region);
+}
+/// wear_history.csv: one row per observer call.
+inline io::csv_table wear_history_table() {
+  return io::csv_table({"t_us", "wear_volume_m3", "tube_wear_extent_mm", "band_z_mm", "band_region", "band_mean_depth_m", "band_impacts",
+                        "deepest_face_z_mm", "deepest_face_region", "deepest_face_depth_m"});
+}
+template <class Map>
+void wear_history_row(io::csv_table& t, double t_us, const Map& wear, const geometry::TriangleMesh& walls, const geometry::Nozzle& nz) {
+  // how far down the tube the wear reaches (faces of the tube with depth above 1 % of the max)
+  const wear_state w = wear_now(wear, walls);
+  const auto d = wear.depths_m();
+  double zext = 0;
+  for (index_t f = 0; f < walls.num_faces(); ++f)
+    if (walls.region_of(f) == geometry::Nozzle::tube && w.deepest_face_depth_m > 0 && d[static_cast<std::size_t>(f)] > 0.01 * w.deepest_face_depth_m)
+      zext = std::max(zext, walls.centroid(f).z() - nz.z_tube_start_m);
+  const bool worn = w.band.region >= 0;
+  t.row({t_us, wear.total_volume_m3(), units::to_mm(zext), worn ? units::to_mm(w.band.z_centroid_m) : NAN, static_cast<double>(w.band.region),
+         w.band.mean_depth_m, static_cast<double>(w.band.impacts), w.deepest_face >= 0 ? units::to_mm(walls.centroid(w.deepest_face).z()) : NAN,
+         w.deepest_face >= 0 ? static_cast<double>(walls.region_of(w.deepest_face)) : -1.0, w.deepest_face_depth_m});
+}
+/// wall_impacts.csv: every mesh impact (NozzleTracker's log), in the order the wear map took them.
+inline void save_impact_log(const std::vector<coupling::logged_impact>& log, const std::filesystem::path& path) {
+  io::csv_table t({"t_us", "grain_id", "face", "region", "x_mm", "y_mm", "z_mm", "speed_m_s", "angle_deg", "diameter_um", "volume_m3"});
+  for (const auto& e : log)
+    t.row({units::to_us(e.time_s), static_cast<double>(e.grain_id), static_cast<double>(e.face), static_cast<double>(e.region), units::to_mm(e.x_m),
+           units::to_mm(e.y_m), units::to_mm(e.z_m), std::hypot(e.normal_speed_m_s, e.tangential_speed_m_s), e.angle_rad * 180.0 / units::pi,
+           e.grain_diameter_m * 1e6, e.volume_m3});
+  t.save(path);
+}
+/// The axial profile's wear columns: per bin the deepest face (wear_depth_m, all regions) and the
+/// mean depth of the banded walls (wear_mean_depth_m: volume / area of the chamber, cone and tube faces).
+template <class Map>
+std::pair<std::vector<wear::axial_bin>, std::vector<wear::axial_bin>> wear_profiles(const Map& wear, int bins, double z_exit_m) {
+  return {wear.axial_profile(bins, {}, vec3(0, 0, 1), vec3::Zero(), 0.0, z_exit_m),
+          wear.axial_profile(bins, wear_band_regions(), vec3(0, 0, 1), vec3::Zero(), 0.0, z_exit_m)};
+}
+
 }  // namespace nozzle_detail
 
 #include "two_way.hpp"
@@ -198,7 +285,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
   s.set("water_inlet_speed_m_s", j.speed_m_s);
   s.set("water_mass_flow_kg_min", units::to_kg_per_min(j.water_kg_s));
   s.set("abrasive_mass_flow_kg_min", c.abrasive_kg_min);
-  io::csv_table profile({"z_mm", "water_speed_m_s", "abrasive_speed_m_s", "wear_depth_m"});
+  io::csv_table profile({"z_mm", "water_speed_m_s", "abrasive_speed_m_s", "wear_depth_m", "wear_mean_depth_m"});
   std::string line;
 
   if (c.fidelity == "reduced") {
@@ -212,7 +299,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     s.set("max_wear_region", "n/a (the reduced model has no walls)");
     s.set("max_wear_axial_position_mm", NAN);
     for (std::size_t k = 0; k < ode.x_m.size(); k += 4)
-      profile.row({units::to_mm(nz.z_tube_start_m + ode.x_m[k]), ode.water_speed_m_s[k], ode.grain_speed_m_s[k], NAN});
+      profile.row({units::to_mm(nz.z_tube_start_m + ode.x_m[k]), ode.water_speed_m_s[k], ode.grain_speed_m_s[k], NAN, NAN});
     line = "reduced: water exit " + io::csv_table::format(ode.exit_water_speed_m_s) + " m/s, grains exit " +
            io::csv_table::format(ode.exit_grain_speed_m_s) + " m/s";
   } else if (c.fidelity == "one-way") {
@@ -247,6 +334,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     tp.z_top_m = 0;
     tp.z_exit_m = nz.z_exit_m;
     tp.max_radius_m = (nz.inlet_outer_centre_m.head<2>().norm()) + nz.inlet_diameter_m;
+    tp.log_impacts = true;
 
     Simulation sim(none{}, std::move(dem), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)),
                    coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(field, {}),
@@ -267,7 +355,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     int frame = 0;
     const double frame_dt = c.frames > 0 ? end_s / c.frames : 2 * end_s;
     io::csv_table traj({"grain_id", "t_s", "x_m", "y_m", "z_m", "speed_m_s"});
-    io::csv_table wear_hist({"t_us", "wear_volume_m3", "tube_wear_extent_mm"});
+    io::csv_table wear_hist = wear_history_table();
     auto observe = [&](auto& sm) {
       auto& g = sm.dem().grains();
       const auto x = g.template span<field::position<3>>();
@@ -284,14 +372,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
         pvd.add(sm.time_s(), name);
         pvd.save(out / "grains.pvd");
       }
-      // how far down the tube the wear reaches (faces of the tube with depth above 1 % of the max)
-      const auto d = wear.depths_m();
-      double dmax = 0, zext = 0;
-      for (index_t f = 0; f < walls.num_faces(); ++f) dmax = std::max(dmax, d[static_cast<std::size_t>(f)]);
-      for (index_t f = 0; f < walls.num_faces(); ++f)
-        if (walls.region_of(f) == geometry::Nozzle::tube && dmax > 0 && d[static_cast<std::size_t>(f)] > 0.01 * dmax)
-          zext = std::max(zext, walls.centroid(f).z() - nz.z_tube_start_m);
-      wear_hist.row({units::to_us(sm.time_s()), tracker.wear_volume_m3(), units::to_mm(zext)});
+      wear_history_row(wear_hist, units::to_us(sm.time_s()), wear, walls, nz);
       prog.update(sm.time_s(), sm.steps(), 0, "grains " + std::to_string(x.size()));
     };
     // Checkpoint / restart: the outputs that accumulate (trajectories, wear history, the frame
@@ -336,15 +417,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     s.set("class_b_exit_speed_m_s", to_json(sa_b));
     size_breakdown(s, tracker.exits());
     // deepest wear
-    const auto d = wear.depths_m();
-    index_t fmax = 0;
-    for (index_t f = 1; f < walls.num_faces(); ++f)
-      if (d[static_cast<std::size_t>(f)] > d[static_cast<std::size_t>(fmax)]) fmax = f;
-    const bool worn = d[static_cast<std::size_t>(fmax)] > 0;
-    s.set("max_wear_region", worn ? walls.region_names[static_cast<std::size_t>(walls.region_of(fmax))] : std::string("none"));
-    s.set("max_wear_axial_position_mm", worn ? units::to_mm(walls.centroid(fmax).z()) : NAN);
-    s.set("max_wear_depth_m", d[static_cast<std::size_t>(fmax)]);
-    s.set("wall_impacts", wear.total_impacts());
+    const std::string worn_region = wear_summary(s, wear, walls);
     io::json_object grains;
     const double present_kg = [&] {
       double m = 0;
@@ -363,19 +436,20 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     s.set("steps", static_cast<long long>(sim.steps()));
     s.set("simulated_time_s", sim.time_s());
     // axial profile: water on the axis from the field, grains from the tracker's bins, wear per bin
-    const auto wp = wear.axial_profile(static_cast<int>(tracker.bins()), {}, vec3(0, 0, 1), vec3::Zero(), 0.0, nz.z_exit_m);
+    const auto [wp, wm] = wear_profiles(wear, static_cast<int>(tracker.bins()), nz.z_exit_m);
     for (std::size_t b = 0; b < tracker.bins(); ++b) {
       const double z = tracker.bin_centre_m(b);
       profile.row({units::to_mm(z), field.sample(vec3(0, 0, z)).water ? field.water_speed_m_s(z) : 0.0, tracker.mean_speed_m_s(b),
-                   b < wp.size() ? wp[b].max_depth_m : NAN});
+                   b < wp.size() ? wp[b].max_depth_m : NAN, b < wm.size() ? wm[b].mean_depth_m : NAN});
     }
     wear.save_vtp(out / "wall_wear.vtp");
     wear.save_regions_csv(out / "wear_regions.csv");
     traj.save(out / "trajectories.csv");
     wear_hist.save(out / "wear_history.csv");
+    save_impact_log(tracker.impact_log(), out / "wall_impacts.csv");
     line = "one-way: " + std::to_string(tracker.exits().size()) + " grains left at " + num_text(sa.mean) +
            " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) +
-           "); deepest wear in " + (worn ? walls.region_names[static_cast<std::size_t>(walls.region_of(fmax))] : std::string("none"));
+           "); deepest wear in " + worn_region;
   } else if (c.fidelity == "two-way") {
     two_way_options o;
     o.dx_um = c.dx_um;

@@ -191,6 +191,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   tp.z_top_m = 0;
   tp.z_exit_m = nz.z_exit_m;
   tp.max_radius_m = (nz.inlet_outer_centre_m.head<2>().norm()) + nz.inlet_diameter_m;
+  tp.log_impacts = true;
   using Tracker = coupling::NozzleTracker<decltype(wear), in_water_test>;
   using OneWay = coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>;
 
@@ -200,6 +201,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   io::pvd_series gpvd, wpvd;
   int gframe = 0, wframe = 0;
   io::csv_table traj({"grain_id", "t_s", "x_m", "y_m", "z_m", "speed_m_s"});
+  io::csv_table wear_hist = wear_history_table();
   double t_off = 0;  // simulated time at the start of the current phase
   long long steps_total = 0;
   auto grains_out = [&](auto& sm) {
@@ -209,6 +211,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
     const auto id = g.template span<field::id>();
     for (std::size_t i = 0; i < x.size(); ++i)
       if (id[i] % 10 == 0) traj.row({static_cast<double>(id[i]), t_off + sm.time_s(), x[i].x(), x[i].y(), x[i].z(), v[i].norm()});
+    wear_history_row(wear_hist, units::to_us(t_off + sm.time_s()), wear, walls, nz);
     if (c.frames > 0) {
       std::vector<double> speed(x.size());
       for (std::size_t i = 0; i < x.size(); ++i) speed[i] = v[i].norm();
@@ -474,16 +477,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   s.set("exit_statistics_grains", "two-way: grains whose first water was the SPH window's own (not its prefill) and which entered the tube inside the window, " +
                                       std::to_string(sa.n) + " exits (class a " + std::to_string(sa_a.n) + ", class b " + std::to_string(sa_b.n) + ")");
   size_breakdown(s, tw_exits.exits);
-  const auto d = wear.depths_m();
-  index_t fmax = 0;
-  for (index_t f = 1; f < walls.num_faces(); ++f)
-    if (d[static_cast<std::size_t>(f)] > d[static_cast<std::size_t>(fmax)]) fmax = f;
-  const bool worn = d[static_cast<std::size_t>(fmax)] > 0;
-  const std::string region = worn ? walls.region_names[static_cast<std::size_t>(walls.region_of(fmax))] : std::string("none");
-  s.set("max_wear_region", region);
-  s.set("max_wear_axial_position_mm", worn ? units::to_mm(walls.centroid(fmax).z()) : NAN);
-  s.set("max_wear_depth_m", d[static_cast<std::size_t>(fmax)]);
-  s.set("wall_impacts", wear.total_impacts());
+  const std::string region = wear_summary(s, wear, walls);
   io::json_object grains_j;
   double present_kg = 0;
   for (double x : simC.dem().grains().template span<field::mass>()) present_kg += x;
@@ -563,18 +557,21 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
     tw.set("sph_phase_cpu_s", ph);
   }
   s.set("two_way", tw);
-  const auto wp = wear.axial_profile(static_cast<int>(tracker.bins()), {}, vec3(0, 0, 1), vec3::Zero(), 0.0, nz.z_exit_m);
+  const auto [wp, wmean] = wear_profiles(wear, static_cast<int>(tracker.bins()), nz.z_exit_m);
   // axial profile: SPH water in the window (time mean of the second half), the one-way tube beyond
   for (std::size_t bb = 0; bb < tracker.bins(); ++bb) {
     const double z = tracker.bin_centre_m(bb);
     const auto wb = static_cast<std::size_t>(z / 1e-3);
     double wv = field.sample(vec3(0, 0, z)).water ? field.water_speed_m_s(z) : 0.0;
     if (z < z_w && wb < nb) wv = wcount[wb] ? wsum[wb] / static_cast<double>(wcount[wb]) : 0.0;
-    profile.row({units::to_mm(z), wv, tracker.mean_speed_m_s(bb), bb < wp.size() ? static_cast<double>(wp[bb].max_depth_m) : NAN});
+    profile.row({units::to_mm(z), wv, tracker.mean_speed_m_s(bb), bb < wp.size() ? static_cast<double>(wp[bb].max_depth_m) : NAN,
+                 bb < wmean.size() ? static_cast<double>(wmean[bb].mean_depth_m) : NAN});
   }
   wear.save_vtp(out / "wall_wear.vtp");
   wear.save_regions_csv(out / "wear_regions.csv");
   traj.save(out / "trajectories.csv");
+  wear_hist.save(out / "wear_history.csv");
+  save_impact_log(tracker.impact_log(), out / "wall_impacts.csv");
   series.save(out / "window_series.csv");
   {
     // one row per grain: which water it met first, when (us from the run's start) and where, its

@@ -56,6 +56,20 @@ struct nozzle_tracker_params {
   real max_radius_m = 1;      ///< grains farther from the axis than this have left (e.g. back out of the side inlet)
   real axial_bin_m = 1e-3;    ///< width of the axial speed bins
   int sample_every = 50;      ///< steps between axial samples
+  bool log_impacts = false;   ///< keep every mesh impact with its wear volume (impact_log())
+};
+
+/// One wall impact on the mesh as the tracker gave it to the wear map, with the volume it removed
+/// (nozzle_tracker_params::log_impacts): when, which grain, where, how and how much.
+struct logged_impact {
+  real time_s;  ///< the DEM's time at the contact's start
+  id_t grain_id;
+  index_t face;
+  int region;
+  real x_m, y_m, z_m;  ///< contact point
+  real normal_speed_m_s, tangential_speed_m_s, angle_rad;
+  real grain_mass_kg, grain_diameter_m;
+  real volume_m3;  ///< what the wear law removed
 };
 
 /// InWater: callable bool(const vec3&); WearMap: a wear::WearMap<Law>.
@@ -79,7 +93,13 @@ class NozzleTracker {
     events_.clear();
     dem.take_impacts(events_);
     for (const auto& e : events_) {
-      if (e.face >= 0) wear_volume_m3_ += wear_->add(e);
+      if (e.face >= 0) {
+        const real dv = wear_->add(e);
+        wear_volume_m3_ += dv;
+        if (p_.log_impacts)
+          log_.push_back({e.time_s, e.grain_id, e.face, e.region, e.position_m.x(), e.position_m.y(), e.position_m.z(), e.normal_speed_m_s,
+                          e.tangential_speed_m_s, e.angle_rad, e.grain_mass_kg, e.grain_diameter_m, dv});
+      }
       auto& c = cls(e.grain_id);
       if (c == grain_class::unknown) c = grain_class::b_wall_first;
     }
@@ -118,6 +138,8 @@ class NozzleTracker {
   }
 
   const std::vector<grain_exit>& exits() const noexcept { return exits_; }
+  /// Every mesh impact so far, in the order the wear map took them (empty unless log_impacts).
+  const std::vector<logged_impact>& impact_log() const noexcept { return log_; }
   real exited_mass_kg() const noexcept { return exited_kg_; }
   real lost_mass_kg() const noexcept { return lost_kg_; }
   std::size_t lost_count() const noexcept { return lost_; }
@@ -149,6 +171,7 @@ class NozzleTracker {
   std::vector<grain_class> class_;
   std::vector<char> remove_;
   std::vector<grain_exit> exits_;
+  std::vector<logged_impact> log_;
   std::vector<real> speed_sum_;
   std::vector<long long> speed_count_;
   real exited_kg_ = 0, lost_kg_ = 0, wear_volume_m3_ = 0;
@@ -161,6 +184,7 @@ class NozzleTracker {
   void save(io::checkpoint_writer& w, const std::string& p) const {
     w.vector(p + ".class", class_);
     w.vector(p + ".exits", exits_);
+    w.vector(p + ".impact_log", log_);
     w.vector(p + ".speed_sum", speed_sum_);
     w.vector(p + ".speed_count", speed_count_);
     w.value<real>(p + ".exited_kg", exited_kg_);
@@ -174,6 +198,7 @@ class NozzleTracker {
   void load(const io::checkpoint_reader& r, const std::string& p) {
     auto cl = r.vector<grain_class>(p + ".class");
     auto ex = r.vector<grain_exit>(p + ".exits");
+    auto lg = r.vector<logged_impact>(p + ".impact_log");
     auto ss = r.vector<real>(p + ".speed_sum");
     auto sc = r.vector<long long>(p + ".speed_count");
     if (ss.size() != speed_sum_.size() || sc.size() != speed_count_.size())
@@ -187,6 +212,7 @@ class NozzleTracker {
     wear.load(r, p + ".wear");
     class_ = std::move(cl);
     exits_ = std::move(ex);
+    log_ = std::move(lg);
     speed_sum_ = std::move(ss);
     speed_count_ = std::move(sc);
     exited_kg_ = ek;

@@ -67,6 +67,19 @@ struct axial_bin {
   real area_m2 = 0, volume_m3 = 0;
   real mean_depth_m = 0;  ///< volume / area of the faces in the bin
   real max_depth_m = 0;
+  long long impacts = 0;  ///< events on the faces in the bin
+};
+
+/// An axial band of the wall (deepest_band): the faces whose centroids lie in [z_lo_m, z_hi_m].
+struct axial_band {
+  real z_lo_m = 0, z_hi_m = 0;  ///< the band (its lower end is a face centroid)
+  real area_m2 = 0, volume_m3 = 0;
+  real mean_depth_m = 0;  ///< volume / area of the faces in the band
+  real max_depth_m = 0;   ///< deepest face in the band
+  real z_centroid_m = 0;  ///< volume-weighted mean axial position of its faces' centroids
+  long long impacts = 0;  ///< events on the faces in the band
+  long long faces = 0;
+  int region = -1;        ///< the region holding most of the band's area (-1: no wear anywhere)
 };
 
 template <class Law>
@@ -237,9 +250,67 @@ class WearMap {
       x.area_m2 += area_[idx(f)];
       x.volume_m3 += volume_[idx(f)];
       x.max_depth_m = std::max(x.max_depth_m, depth_m(f));
+      x.impacts += count_[idx(f)];
     }
     for (auto& x : p) x.mean_depth_m = x.area_m2 > 0 ? x.volume_m3 / x.area_m2 : 0.0;
     return p;
+  }
+
+  /// The deepest band of the wall along `axis` (unit vector, default +z) through `origin`: of all
+  /// bands [z_f, z_f + band_m] that start at a face centroid z_f, the one whose faces (centroid in
+  /// the band, region in `only_regions` when it is not empty) have the largest mean depth, removed
+  /// volume / area. Where impacts are sparse (a few per face), the deepest single face is the
+  /// extreme of a few random events and moves from run to run; a band around the axis pools the
+  /// impacts of a whole ring of faces, so it locates the deepest wear *along the axis* with the
+  /// statistical error of many events (docs/wear.md). O(F log F). Ties: the lowest band.
+  /// No wear on the faces taken: a band with zero volume and region -1.
+  axial_band deepest_band(real band_m, std::vector<int> only_regions = {}, vec3 axis = vec3(0, 0, 1),
+                          vec3 origin = vec3::Zero()) const {
+    require_positive("deepest band width band_m", band_m);
+    if (!(axis.allFinite() && axis.norm() > 0)) throw invalid_argument("deepest band axis", "zero or non-finite", "a non-zero finite vector");
+    axis.normalize();
+    std::vector<std::pair<real, index_t>> zf;  // (axial centroid, face) of the faces taken
+    int nr = static_cast<int>(mesh_.region_names.size());
+    for (index_t f = 0; f < mesh_.num_faces(); ++f) {
+      nr = std::max(nr, mesh_.region_of(f) + 1);
+      if (only_regions.empty() || std::find(only_regions.begin(), only_regions.end(), mesh_.region_of(f)) != only_regions.end())
+        zf.emplace_back((mesh_.centroid(f) - origin).dot(axis), f);
+    }
+    std::sort(zf.begin(), zf.end());
+    axial_band best;
+    const std::size_t n = zf.size();
+    real a = 0, v = 0;  // area and volume of the faces [i, j)
+    std::size_t best_i = 0, best_j = 0;
+    for (std::size_t i = 0, j = 0; i < n; ++i) {
+      if (j < i) j = i, a = 0, v = 0;
+      for (; j < n && zf[j].first <= zf[i].first + band_m; ++j) a += area_[idx(zf[j].second)], v += volume_[idx(zf[j].second)];
+      // running sums: the window adds and removes each face once, so the comparison carries a
+      // round-off of about F eps of the largest sum; the winner's sums are recomputed below
+      // faces with the same centroid (a row of a structured mesh): the band starting there holds
+      // them all, so it is evaluated at the first of them only
+      const bool starts = i == 0 || zf[i].first != zf[i - 1].first;
+      if (starts && a > 0 && v > 0 && (best_j == 0 || v / a > best.mean_depth_m)) best.mean_depth_m = v / a, best_i = i, best_j = j;
+      a -= area_[idx(zf[i].second)], v -= volume_[idx(zf[i].second)];
+    }
+    if (best_j == 0) return best;
+    // the winner's sums again, exactly in face order, and its region by area
+    std::vector<real> region_area(static_cast<std::size_t>(nr), 0.0);
+    best.z_lo_m = zf[best_i].first;
+    best.z_hi_m = zf[best_i].first + band_m;
+    for (std::size_t k = best_i; k < best_j; ++k) {
+      const index_t f = zf[k].second;
+      best.area_m2 += area_[idx(f)];
+      best.volume_m3 += volume_[idx(f)];
+      best.z_centroid_m += volume_[idx(f)] * zf[k].first;
+      best.max_depth_m = std::max(best.max_depth_m, depth_m(f));
+      best.impacts += count_[idx(f)];
+      ++best.faces;
+      region_area[static_cast<std::size_t>(mesh_.region_of(f))] += area_[idx(f)];
+    }
+    best.mean_depth_m = best.volume_m3 / best.area_m2;
+    best.z_centroid_m /= best.volume_m3;
+    best.region = static_cast<int>(std::max_element(region_area.begin(), region_area.end()) - region_area.begin());
+    return best;
   }
 
   /// Writes the axial profile as CSV (z in m; depths in m; volumes in m^3), whole.

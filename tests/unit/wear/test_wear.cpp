@@ -342,6 +342,91 @@ TEST_CASE("wear: impacts on one nozzle tube face show up in the tube region and 
   CHECK(hit_bins == 1);
 }
 
+TEST_CASE("wear: the deepest band is the axial band of largest mean depth and pools a ring of impacts") {
+  using geometry::Nozzle;
+  geometry::NozzleParams np;
+  np.segments = 12;  // a coarse nozzle: the brute-force check below is quadratic in the faces
+  const auto nz = geometry::make_nozzle(np);
+  const auto& m = nz.mesh;
+  const std::vector<int> walls{Nozzle::cone, Nozzle::tube};
+  const double w = 0.5e-3;
+  auto taken = [&](index_t f) { return m.region_of(f) == Nozzle::cone || m.region_of(f) == Nozzle::tube; };
+  // (1) random wear on random cone and tube faces: the band equals the brute-force maximum over
+  // every band [z_f, z_f + w] that starts at a face centroid, and its sums are those of the faces
+  // whose centroids it holds
+  {
+    wear::WearMap<wear::Finnie1960> map(m, wear::Finnie1960(6e9));
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<index_t> face(0, m.num_faces() - 1);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < 400; ++k) map.add_volume(face(rng), 1e-14 * u(rng));
+    double best = -1, best_z = 0;
+    for (index_t i = 0; i < m.num_faces(); ++i) {
+      if (!taken(i)) continue;
+      const double z0 = m.centroid(i).z();
+      double a = 0, v = 0;
+      for (index_t j = 0; j < m.num_faces(); ++j)
+        if (taken(j) && m.centroid(j).z() >= z0 && m.centroid(j).z() <= z0 + w) a += m.area(j), v += map.volume_m3(j);
+      if (v / a > best || (v / a == best && z0 < best_z)) best = v / a, best_z = z0;
+    }
+    const auto b = map.deepest_band(w, walls);
+    // round-off: the band's sums and the brute force's add the same few tens of positive terms in
+    // another order (relative error ~1e-15); 1e-12 leaves room and no room for another band
+    CHECK(b.mean_depth_m == doctest::Approx(best).epsilon(1e-12));
+    CHECK(b.z_lo_m == doctest::Approx(best_z).epsilon(1e-12));
+    CHECK(b.z_hi_m - b.z_lo_m == doctest::Approx(w).epsilon(1e-12));
+    double a = 0, v = 0;
+    long long faces = 0;
+    for (index_t j = 0; j < m.num_faces(); ++j)
+      if (taken(j) && m.centroid(j).z() >= b.z_lo_m && m.centroid(j).z() <= b.z_hi_m) a += m.area(j), v += map.volume_m3(j), ++faces;
+    CHECK(b.area_m2 == doctest::Approx(a).epsilon(1e-12));
+    CHECK(b.volume_m3 == doctest::Approx(v).epsilon(1e-12));
+    CHECK(b.faces == faces);
+  }
+  // (2) the case of the nozzle run: one impact on every face of one tube row at z of about 40 mm,
+  // three on one tube face at z of about 20 mm. The single face is the deepest face (three times a
+  // ring face's depth), but the band holding the ring is deeper on average than any band holding
+  // the single face. The band is one row high here (this coarse mesh's rows are taller than 0.5 mm),
+  // so a band that starts at the ring's lower centroids holds the whole ring
+  wear::WearMap<wear::Finnie1960> map(m, wear::Finnie1960(6e9));
+  auto nearest_tube_face = [&](double z) {
+    index_t best = -1;
+    double d = 1e9;
+    for (index_t f = 0; f < m.num_faces(); ++f)
+      if (m.region_of(f) == Nozzle::tube && std::abs(m.centroid(f).z() - z) < d) d = std::abs(m.centroid(f).z() - z), best = f;
+    return best;
+  };
+  auto zrange = [&](index_t f) {
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 3; ++k) lo = std::min(lo, m.corner(f, k).z()), hi = std::max(hi, m.corner(f, k).z());
+    return std::pair{lo, hi};
+  };
+  const index_t ring0 = nearest_tube_face(40e-3), single = nearest_tube_face(20e-3);
+  REQUIRE(ring0 >= 0);
+  REQUIRE(single >= 0);
+  const auto row = zrange(ring0);
+  const wear::impact e = hit(1.25e-8, 500, deg(16.85));
+  long long ring_faces = 0;
+  for (index_t f = 0; f < m.num_faces(); ++f)
+    if (m.region_of(f) == Nozzle::tube && zrange(f) == row) map.add(f, e), ++ring_faces;
+  for (int k = 0; k < 3; ++k) map.add(single, e);
+  REQUIRE(ring_faces >= 2 * np.segments);  // a whole row: two triangles per segment
+  index_t deepest = 0;
+  for (index_t f = 1; f < m.num_faces(); ++f)
+    if (map.depth_m(f) > map.depth_m(deepest)) deepest = f;
+  CHECK(deepest == single);
+  const auto b = map.deepest_band(row.second - row.first, walls);
+  CHECK(b.region == Nozzle::tube);
+  CHECK(b.impacts == ring_faces);
+  CHECK(b.z_lo_m <= m.centroid(ring0).z());
+  CHECK(b.z_hi_m >= m.centroid(ring0).z());
+  CHECK(b.mean_depth_m < map.depth_m(single));
+  // no wear: an empty band
+  wear::WearMap<wear::Finnie1960> none(m, wear::Finnie1960(6e9));
+  CHECK(none.deepest_band(w, walls).region == -1);
+  CHECK_THROWS_WITH_AS(none.deepest_band(0.0), doctest::Contains("band_m"), invalid_argument);
+}
+
 TEST_CASE("wear: a batch gives bit-identical per-face volumes whatever the thread count") {
   // Volumes are computed in parallel but summed per face in event order, so the result is the
   // same bit for bit with 1 or 2 threads (not merely to round-off).
