@@ -184,6 +184,19 @@ inline void size_breakdown(io::json_object& s, const Exits& exits) {
 // (docs/validation.md, nozzle section). The chamber, cone and tube are banded; the side inlet
 // (not a surface of revolution about the axis) and the orifice are not.
 inline constexpr double wear_band_m = 0.5e-3;
+/// The same impact on two facets (coupling::nozzle_tracker_params::same_impact_s): measured in the
+/// two-way default run, 40 of 523 mesh contacts started 0.004-0.2 us after the same grain's
+/// previous one, 9-54 um from it, on the adjacent facet, at the same speed. Window: the Hertz
+/// contact time of the largest grain on carbide at the feed's 10 m/s (0.3 us; faster impacts are
+/// shorter), so the first contact is still on when its twin starts; distance: the smallest grain
+/// radius (75 um), against R theta = 12 um across the tube's facets. A genuine second impact (a
+/// bounce) comes back after a flight, about 1 us or more later.
+inline void same_impact_rule(coupling::nozzle_tracker_params& tp, const dem::injector_options& io) {
+  const dem::HertzMindlin gw(garnet, tungsten_carbide, 0.5, 0.3);
+  const double r = 0.5 * io.sizes.max_diameter_m, m = 4.0 / 3.0 * units::pi * r * r * r * io.density_kg_m3;
+  tp.same_impact_s = gw.contact_time_s(r, m, 10.0);
+  tp.same_impact_m = 0.5 * io.sizes.min_diameter_m;
+}
 inline std::vector<int> wear_band_regions() { return {geometry::Nozzle::chamber, geometry::Nozzle::cone, geometry::Nozzle::tube}; }
 
 struct wear_state {
@@ -221,6 +234,7 @@ std::string wear_summary(io::json_object& s, const Map& wear, const geometry::Tr
   f.set("region", w.deepest_face >= 0 ? region_name(walls, walls.region_of(w.deepest_face)) : std::string("none"));
   f.set("axial_position_mm", w.deepest_face >= 0 ? units::to_mm(walls.centroid(w.deepest_face).z()) : NAN);
   f.set("depth_m", w.deepest_face_depth_m).set("impacts", w.deepest_face >= 0 ? wear.impacts(w.deepest_face) : 0LL);
+  f.set("note", "the extreme of a few impacts per face: where along the axis the wall wears most is max_wear_* (the deepest band)");
   s.set("deepest_face", f);
   s.set("wall_impacts", wear.total_impacts());
   return region_name(walls, w.band.region);
@@ -228,7 +242,7 @@ std::string wear_summary(io::json_object& s, const Map& wear, const geometry::Tr
 /// wear_history.csv: one row per observer call.
 inline io::csv_table wear_history_table() {
   return io::csv_table({"t_us", "wear_volume_m3", "tube_wear_extent_mm", "band_z_mm", "band_region", "band_mean_depth_m", "band_impacts",
-                        "deepest_face_z_mm", "deepest_face_region", "deepest_face_depth_m"});
+                        "deepest_face_z_mm", "deepest_face_region", "deepest_face_depth_m", "tube_wear_p50_mm", "tube_wear_p90_mm"});
 }
 template <class Map>
 void wear_history_row(io::csv_table& t, double t_us, const Map& wear, const geometry::TriangleMesh& walls, const geometry::Nozzle& nz) {
@@ -239,18 +253,33 @@ void wear_history_row(io::csv_table& t, double t_us, const Map& wear, const geom
   for (index_t f = 0; f < walls.num_faces(); ++f)
     if (walls.region_of(f) == geometry::Nozzle::tube && w.deepest_face_depth_m > 0 && d[static_cast<std::size_t>(f)] > 0.01 * w.deepest_face_depth_m)
       zext = std::max(zext, walls.centroid(f).z() - nz.z_tube_start_m);
+  // how the tube's wear spreads: the depth below the tube entrance above which 50 % and 90 % of
+  // the tube's removed volume lie (the extent above follows single faces, so it reaches the exit
+  // with the first grain that scrapes the whole tube)
+  std::vector<std::pair<double, double>> tube;  // (z below the entrance, volume)
+  double tube_v = 0;
+  for (index_t f = 0; f < walls.num_faces(); ++f)
+    if (walls.region_of(f) == geometry::Nozzle::tube && wear.volume_m3(f) > 0)
+      tube.emplace_back(walls.centroid(f).z() - nz.z_tube_start_m, wear.volume_m3(f)), tube_v += wear.volume_m3(f);
+  std::sort(tube.begin(), tube.end());
+  double p50 = NAN, p90 = NAN, cum = 0;
+  for (const auto& [z, v] : tube) {
+    cum += v;
+    if (std::isnan(p50) && cum >= 0.5 * tube_v) p50 = units::to_mm(z);
+    if (std::isnan(p90) && cum >= 0.9 * tube_v) p90 = units::to_mm(z);
+  }
   const bool worn = w.band.region >= 0;
   t.row({t_us, wear.total_volume_m3(), units::to_mm(zext), worn ? units::to_mm(w.band.z_centroid_m) : NAN, static_cast<double>(w.band.region),
          w.band.mean_depth_m, static_cast<double>(w.band.impacts), w.deepest_face >= 0 ? units::to_mm(walls.centroid(w.deepest_face).z()) : NAN,
-         w.deepest_face >= 0 ? static_cast<double>(walls.region_of(w.deepest_face)) : -1.0, w.deepest_face_depth_m});
+         w.deepest_face >= 0 ? static_cast<double>(walls.region_of(w.deepest_face)) : -1.0, w.deepest_face_depth_m, p50, p90});
 }
 /// wall_impacts.csv: every mesh impact (NozzleTracker's log), in the order the wear map took them.
 inline void save_impact_log(const std::vector<coupling::logged_impact>& log, const std::filesystem::path& path) {
-  io::csv_table t({"t_us", "grain_id", "face", "region", "x_mm", "y_mm", "z_mm", "speed_m_s", "angle_deg", "diameter_um", "volume_m3"});
+  io::csv_table t({"t_us", "grain_id", "face", "region", "x_mm", "y_mm", "z_mm", "speed_m_s", "angle_deg", "diameter_um", "volume_m3", "same_impact"});
   for (const auto& e : log)
     t.row({units::to_us(e.time_s), static_cast<double>(e.grain_id), static_cast<double>(e.face), static_cast<double>(e.region), units::to_mm(e.x_m),
            units::to_mm(e.y_m), units::to_mm(e.z_m), std::hypot(e.normal_speed_m_s, e.tangential_speed_m_s), e.angle_rad * 180.0 / units::pi,
-           e.grain_diameter_m * 1e6, e.volume_m3});
+           e.grain_diameter_m * 1e6, e.volume_m3, e.same_impact ? 1.0 : 0.0});
   t.save(path);
 }
 /// The axial profile's wear columns: per bin the deepest face (wear_depth_m, all regions) and the
@@ -335,6 +364,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     tp.z_exit_m = nz.z_exit_m;
     tp.max_radius_m = (nz.inlet_outer_centre_m.head<2>().norm()) + nz.inlet_diameter_m;
     tp.log_impacts = true;
+    same_impact_rule(tp, io);
 
     Simulation sim(none{}, std::move(dem), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)),
                    coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(field, {}),
@@ -433,6 +463,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     grains.set("class_a_count", static_cast<long long>(tracker.class_count(coupling::grain_class::a_jet_first)));
     grains.set("class_b_count", static_cast<long long>(tracker.class_count(coupling::grain_class::b_wall_first)));
     s.set("grain_mass_balance", grains);
+    s.set("same_impacts_on_a_second_facet", tracker.same_impacts());
     s.set("steps", static_cast<long long>(sim.steps()));
     s.set("simulated_time_s", sim.time_s());
     // axial profile: water on the axis from the field, grains from the tracker's bins, wear per bin

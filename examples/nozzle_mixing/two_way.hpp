@@ -192,6 +192,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   tp.z_exit_m = nz.z_exit_m;
   tp.max_radius_m = (nz.inlet_outer_centre_m.head<2>().norm()) + nz.inlet_diameter_m;
   tp.log_impacts = true;
+  same_impact_rule(tp, io);
   using Tracker = coupling::NozzleTracker<decltype(wear), in_water_test>;
   using OneWay = coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>;
 
@@ -490,6 +491,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   grains_j.set("class_a_count", static_cast<long long>(tracker.class_count(coupling::grain_class::a_jet_first)));
   grains_j.set("class_b_count", static_cast<long long>(tracker.class_count(coupling::grain_class::b_wall_first)));
   s.set("grain_mass_balance", grains_j);
+  s.set("same_impacts_on_a_second_facet", tracker.same_impacts());
   s.set("steps", steps_total);
   s.set("simulated_time_s", t_off + simC.time_s());
   // two-way specifics

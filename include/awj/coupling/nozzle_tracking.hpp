@@ -57,6 +57,17 @@ struct nozzle_tracker_params {
   real axial_bin_m = 1e-3;    ///< width of the axial speed bins
   int sample_every = 50;      ///< steps between axial samples
   bool log_impacts = false;   ///< keep every mesh impact with its wear volume (impact_log())
+  /// One impact on two faces: a sphere pressed across the edge between two facets of a faceted
+  /// wall touches both, so the DEM reports a contact with each, a few ns apart, at points about
+  /// R theta apart (theta: the angle between the facets; 12 um for a 90 um grain on the 48-gon
+  /// tube), each with the grain's whole speed. A smooth wall would see one impact. A mesh impact of
+  /// a grain that starts less than same_impact_s after its previous counted mesh impact and less
+  /// than same_impact_m from that contact point is that impact again: it is logged, and counted in
+  /// same_impacts(), but it removes no volume a second time and is not a wear-map impact.
+  /// 0: every contact is an impact. Set same_impact_s to about a Hertz contact time (the contact
+  /// is still on when the twin starts) and same_impact_m to less than the smallest grain radius.
+  real same_impact_s = 0;
+  real same_impact_m = 0;
 };
 
 /// One wall impact on the mesh as the tracker gave it to the wear map, with the volume it removed
@@ -69,7 +80,8 @@ struct logged_impact {
   real x_m, y_m, z_m;  ///< contact point
   real normal_speed_m_s, tangential_speed_m_s, angle_rad;
   real grain_mass_kg, grain_diameter_m;
-  real volume_m3;  ///< what the wear law removed
+  real volume_m3;  ///< what the wear law removed (0 for the same impact on a second face)
+  bool same_impact;  ///< the same impact as the grain's previous one, on another face (nozzle_tracker_params::same_impact_s)
 };
 
 /// InWater: callable bool(const vec3&); WearMap: a wear::WearMap<Law>.
@@ -82,6 +94,8 @@ class NozzleTracker {
     require_positive("axial_bin_m", p_.axial_bin_m);
     require_positive("max_radius_m", p_.max_radius_m);
     if (p_.sample_every < 1) throw invalid_argument("sample_every", p_.sample_every, ">= 1");
+    require_non_negative("same_impact_s", p_.same_impact_s);
+    require_non_negative("same_impact_m", p_.same_impact_m);
     const auto bins = static_cast<std::size_t>(std::ceil((p_.z_exit_m - p_.z_top_m) / p_.axial_bin_m));
     speed_sum_.assign(bins, 0.0);
     speed_count_.assign(bins, 0);
@@ -94,11 +108,19 @@ class NozzleTracker {
     dem.take_impacts(events_);
     for (const auto& e : events_) {
       if (e.face >= 0) {
-        const real dv = wear_->add(e);
-        wear_volume_m3_ += dv;
+        auto& last = last_impact(e.grain_id);
+        const bool same = p_.same_impact_s > 0 && e.time_s - last.t_s < p_.same_impact_s && (e.position_m - last.x_m).norm() < p_.same_impact_m;
+        real dv = 0;
+        if (same) {
+          ++same_impacts_;
+        } else {
+          dv = wear_->add(e);
+          wear_volume_m3_ += dv;
+          last.t_s = e.time_s, last.x_m = e.position_m;
+        }
         if (p_.log_impacts)
           log_.push_back({e.time_s, e.grain_id, e.face, e.region, e.position_m.x(), e.position_m.y(), e.position_m.z(), e.normal_speed_m_s,
-                          e.tangential_speed_m_s, e.angle_rad, e.grain_mass_kg, e.grain_diameter_m, dv});
+                          e.tangential_speed_m_s, e.angle_rad, e.grain_mass_kg, e.grain_diameter_m, dv, same});
       }
       auto& c = cls(e.grain_id);
       if (c == grain_class::unknown) c = grain_class::b_wall_first;
@@ -140,6 +162,8 @@ class NozzleTracker {
   const std::vector<grain_exit>& exits() const noexcept { return exits_; }
   /// Every mesh impact so far, in the order the wear map took them (empty unless log_impacts).
   const std::vector<logged_impact>& impact_log() const noexcept { return log_; }
+  /// Mesh contacts taken as the same impact on a second face (nozzle_tracker_params::same_impact_s).
+  long long same_impacts() const noexcept { return same_impacts_; }
   real exited_mass_kg() const noexcept { return exited_kg_; }
   real lost_mass_kg() const noexcept { return lost_kg_; }
   std::size_t lost_count() const noexcept { return lost_; }
@@ -160,6 +184,14 @@ class NozzleTracker {
   const nozzle_tracker_params& params() const noexcept { return p_; }
 
  private:
+  struct last_mesh_impact {
+    real t_s = -INFINITY;
+    vec3 x_m = vec3::Zero();
+  };
+  last_mesh_impact& last_impact(id_t id) {
+    if (id >= last_.size()) last_.resize(static_cast<std::size_t>(id) + 1024);
+    return last_[static_cast<std::size_t>(id)];
+  }
   grain_class& cls(id_t id) {
     if (id >= class_.size()) class_.resize(static_cast<std::size_t>(id) + 1024, grain_class::unknown);
     return class_[static_cast<std::size_t>(id)];
@@ -172,6 +204,8 @@ class NozzleTracker {
   std::vector<char> remove_;
   std::vector<grain_exit> exits_;
   std::vector<logged_impact> log_;
+  std::vector<last_mesh_impact> last_;
+  long long same_impacts_ = 0;
   std::vector<real> speed_sum_;
   std::vector<long long> speed_count_;
   real exited_kg_ = 0, lost_kg_ = 0, wear_volume_m3_ = 0;
@@ -185,6 +219,11 @@ class NozzleTracker {
     w.vector(p + ".class", class_);
     w.vector(p + ".exits", exits_);
     w.vector(p + ".impact_log", log_);
+    std::vector<real> last(4 * last_.size());
+    for (std::size_t k = 0; k < last_.size(); ++k)
+      last[4 * k] = last_[k].t_s, last[4 * k + 1] = last_[k].x_m.x(), last[4 * k + 2] = last_[k].x_m.y(), last[4 * k + 3] = last_[k].x_m.z();
+    w.vector(p + ".last_impact", last);
+    w.value<long long>(p + ".same_impacts", same_impacts_);
     w.vector(p + ".speed_sum", speed_sum_);
     w.vector(p + ".speed_count", speed_count_);
     w.value<real>(p + ".exited_kg", exited_kg_);
@@ -199,6 +238,9 @@ class NozzleTracker {
     auto cl = r.vector<grain_class>(p + ".class");
     auto ex = r.vector<grain_exit>(p + ".exits");
     auto lg = r.vector<logged_impact>(p + ".impact_log");
+    const auto last = r.vector<real>(p + ".last_impact");
+    if (last.size() % 4) throw io_error(r.origin(), "nozzle tracker checkpoint: last impacts are not (t, x, y, z) records");
+    const auto same = r.value<long long>(p + ".same_impacts");
     auto ss = r.vector<real>(p + ".speed_sum");
     auto sc = r.vector<long long>(p + ".speed_count");
     if (ss.size() != speed_sum_.size() || sc.size() != speed_count_.size())
@@ -213,6 +255,9 @@ class NozzleTracker {
     class_ = std::move(cl);
     exits_ = std::move(ex);
     log_ = std::move(lg);
+    last_.assign(last.size() / 4, {});
+    for (std::size_t k = 0; k < last_.size(); ++k) last_[k].t_s = last[4 * k], last_[k].x_m = vec3(last[4 * k + 1], last[4 * k + 2], last[4 * k + 3]);
+    same_impacts_ = same;
     speed_sum_ = std::move(ss);
     speed_count_ = std::move(sc);
     exited_kg_ = ek;

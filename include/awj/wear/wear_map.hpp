@@ -79,7 +79,7 @@ struct axial_band {
   real z_centroid_m = 0;  ///< volume-weighted mean axial position of its faces' centroids
   long long impacts = 0;  ///< events on the faces in the band
   long long faces = 0;
-  int region = -1;        ///< the region holding most of the band's area (-1: no wear anywhere)
+  int region = -1;        ///< the region holding most of the band's wear volume (-1: no wear anywhere)
 };
 
 template <class Law>
@@ -293,8 +293,9 @@ class WearMap {
       a -= area_[idx(zf[i].second)], v -= volume_[idx(zf[i].second)];
     }
     if (best_j == 0) return best;
-    // the winner's sums again, exactly in face order, and its region by area
-    std::vector<real> region_area(static_cast<std::size_t>(nr), 0.0);
+    // the winner's sums again, exactly in face order, and its region by wear volume (a band across
+    // the cone/tube junction has more tube area but its wear on the cone's last row)
+    std::vector<real> region_volume(static_cast<std::size_t>(nr), 0.0);
     best.z_lo_m = zf[best_i].first;
     best.z_hi_m = zf[best_i].first + band_m;
     for (std::size_t k = best_i; k < best_j; ++k) {
@@ -305,11 +306,11 @@ class WearMap {
       best.max_depth_m = std::max(best.max_depth_m, depth_m(f));
       best.impacts += count_[idx(f)];
       ++best.faces;
-      region_area[static_cast<std::size_t>(mesh_.region_of(f))] += area_[idx(f)];
+      region_volume[static_cast<std::size_t>(mesh_.region_of(f))] += volume_[idx(f)];
     }
     best.mean_depth_m = best.volume_m3 / best.area_m2;
     best.z_centroid_m /= best.volume_m3;
-    best.region = static_cast<int>(std::max_element(region_area.begin(), region_area.end()) - region_area.begin());
+    best.region = static_cast<int>(std::max_element(region_volume.begin(), region_volume.end()) - region_volume.begin());
     return best;
   }
 

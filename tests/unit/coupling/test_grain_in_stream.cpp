@@ -7,6 +7,8 @@
 #include <awj/dem.hpp>
 #include <awj/models/grain_acceleration.hpp>
 #include <awj/simulation.hpp>
+#include <awj/wear/finnie1960.hpp>
+#include <awj/wear/wear_map.hpp>
 #include <boost/numeric/odeint.hpp>
 
 using namespace awj;
@@ -141,4 +143,60 @@ TEST_CASE("coupling: the first-water marker records the stage of each grain's fi
   CHECK(m.count(2, true) == 1);
   CHECK(m.count(2, false) == 1);
   CHECK(m.count(1, false) == 1);
+}
+
+TEST_CASE("coupling: the nozzle tracker counts a grain pressed across a facet edge as one impact") {
+  // A faceted wall: two flat facets (two triangles each) meeting along the y axis in a shallow
+  // trough, each rising at 3.75 degrees (the 7.5 degrees between neighbouring facets of the 48-gon
+  // tube). A 180 um garnet grain falls onto the fold at 400 m/s: it touches both facets at once
+  // (two face-interior contacts, 2 R sin 3.75 = 11.8 um apart), as on the nozzle's tube. A second
+  // grain falls onto the middle of one facet from the same distance, at the same angle to it: one
+  // contact. No gravity, no fluid: both fly freely until the contact, so both meet their facets at
+  // the same speed and angle and remove the same Finnie volume, to round-off (1e-9 is ample).
+  const double L = 1e-3, slope = std::tan(units::deg(3.75)), R = 90e-6, gap = 5e-6;
+  geometry::TriangleMesh m;
+  for (double y : {-L, L})
+    for (double x : {-L, 0.0, L}) m.vertices.emplace_back(x, y, std::abs(x) * slope);
+  m.triangles = {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
+  m.region = {0, 0, 0, 0};
+  m.region_names = {"wall"};
+  auto run = [&](double same_impact_s) {
+    dem::solver_options o;
+    o.max_impact_speed_m_s = 450;
+    dem::Solver<Law> d(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+    d.add_wall(dem::MeshWall(m));
+    const double h = (R + gap) / std::cos(units::deg(3.75));  // centre height above the facet for a gap along its normal
+    const awj::id_t fold = d.add_grain(vec3(0, 0, h), vec3(0, 0, -400), R, 4100);
+    const awj::id_t flat = d.add_grain(vec3(-0.5 * L, 0, 0.5 * L * slope + h), vec3(0, 0, -400), R, 4100);
+    wear::WearMap<wear::Finnie1960> map(m, wear::Finnie1960(6e9));
+    coupling::nozzle_tracker_params tp;
+    tp.z_top_m = -1, tp.z_exit_m = 1, tp.max_radius_m = 1;
+    tp.log_impacts = true;
+    tp.same_impact_s = same_impact_s;  // the example's window is the Hertz contact time at 10 m/s, 0.3 us
+    tp.same_impact_m = 75e-6;          // the smallest grain radius of the example's feed
+    auto dry = [](const vec3&) { return false; };
+    Simulation sim(none{}, std::move(d), none{}, coupling::NozzleTracker<decltype(map), decltype(dry)>(map, dry, tp));
+    sim.run(0.3e-6, [](auto&) {}, 0.3e-6);  // 0.3 us: the grains (5 um from the wall) meet it and bounce
+    const auto& tr = sim.coupling<0>();
+    double v_fold = 0, v_flat = 0;
+    int n_fold = 0, n_flat = 0;
+    for (const auto& e : tr.impact_log()) {
+      if (e.grain_id == fold) v_fold += e.volume_m3, ++n_fold;
+      if (e.grain_id == flat) v_flat += e.volume_m3, ++n_flat;
+    }
+    CHECK(n_fold == 2);  // the DEM reports a contact with each facet
+    CHECK(n_flat == 1);
+    REQUIRE(v_flat > 0);
+    return std::tuple{v_fold / v_flat, map.total_impacts(), tr.same_impacts()};
+  };
+  // every contact an impact: the grain across the edge wears the wall twice
+  const auto [ratio_all, impacts_all, same_all] = run(0.0);
+  CHECK(ratio_all == doctest::Approx(2.0).epsilon(1e-9));
+  CHECK(impacts_all == 3);
+  CHECK(same_all == 0);
+  // with the rule: one impact, the volume of one
+  const auto [ratio, impacts, same] = run(0.3e-6);
+  CHECK(ratio == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(impacts == 2);
+  CHECK(same == 1);
 }
