@@ -44,11 +44,9 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "../core/errors.hpp"
+#include "../core/openmp.hpp"
 #include "../core/soa.hpp"
 #include "../core/types.hpp"
 #include "../io/checkpoint.hpp"
@@ -71,23 +69,6 @@ inline constexpr index_t parallel_min_grains = 1024;
 inline constexpr index_t simd_block = 64;
 /// Prefetch distance (reverse-list entries) of the gather of the other sides of the contacts.
 inline constexpr index_t reverse_prefetch = 32;
-
-namespace detail {
-inline int dem_team_size() noexcept {
-#ifdef _OPENMP
-  return omp_get_num_threads();
-#else
-  return 1;
-#endif
-}
-inline int dem_thread_id() noexcept {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-}  // namespace detail
 
 namespace grain_field {
 struct angular_velocity { using type = vec3; static constexpr const char* name = "angular_velocity"; };
@@ -282,11 +263,10 @@ class Solver {
   /// Evaluates every contact force and torque at the current state; the histories advance by dt_s.
   /// Public for the contact-kernel benchmark; step() calls it.
   ///
-  /// Half lists: each touching pair is evaluated once, by its owner (the grain of lower id), which
-  /// adds the force and torque to itself and stores, per contact, what the other grain gets (-F,
-  /// the lever part n x F, the rolling torque). A second pass gathers those per grain in a fixed
-  /// order (its reverse list). No grain is written by two threads, no atomics, and every sum has
-  /// the same order with any thread count.
+  /// Half lists: each touching pair is evaluated once, by its owner (the grain of lower id); its
+  /// force, the lever part n x F and the rolling torque go to both grains (evaluate_forces: into
+  /// per-grain sums, or stored per contact for grains at a thread's chunk boundary). No grain is
+  /// written by two threads, no atomics, and every sum has the same order with any thread count.
   void compute_forces(real dt_s) { evaluate_forces(dt_s, false, 0); }
 
 
@@ -470,7 +450,7 @@ class Solver {
 #pragma omp parallel if (n >= parallel_min_grains)
     {
       // contiguous chunks of blocks, one per thread, in order
-      const int nth = detail::dem_team_size(), tid = detail::dem_thread_id();
+      const int nth = awj::detail::team_size(), tid = awj::detail::thread_id();
       const index_t b0 = blocks * tid / nth, b1 = blocks * (tid + 1) / nth;
       const index_t g0 = std::min(n, b0 * simd_block), g1 = std::min(n, b1 * simd_block);
       if (tid == 0) team_used = nth;
@@ -568,21 +548,20 @@ class Solver {
           }
         }
       }
+#pragma omp barrier
+      // the grains whose contacts were not all done in their block
+#pragma omp for schedule(dynamic, 1024)
+      for (index_t j = 0; j < n; ++j)
+        if (!done[j]) {
+          const bool ok = local[j] ? finish_local(j, f[j], tq[j]) : gather(j);
+          if (!ok) nonfinite_t = std::min(nonfinite_t, j);
+        }
 #pragma omp critical(awj_dem_forces)
       {
         bad = std::min(bad, bad_t);
         impacts += impacts_t;
+        nonfinite = std::min(nonfinite, nonfinite_t);
       }
-#pragma omp barrier
-      // the grains whose contacts were not all done in their block
-#pragma omp for schedule(dynamic, 1024) reduction(min : nonfinite)
-      for (index_t j = 0; j < n; ++j)
-        if (!done[j]) {
-          const bool ok = local[j] ? finish_local(j, f[j], tq[j]) : gather(j);
-          if (!ok) nonfinite = std::min(nonfinite, j);
-        }
-#pragma omp critical(awj_dem_forces)
-      nonfinite = std::min(nonfinite, nonfinite_t);
     }
     local_team_ = team_used;
     acc_clean_ = true;

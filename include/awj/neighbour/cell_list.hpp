@@ -54,6 +54,7 @@
 #endif
 
 #include "../core/errors.hpp"
+#include "../core/openmp.hpp"
 #include "../core/types.hpp"
 #include "csr.hpp"
 #include "distance.hpp"
@@ -94,27 +95,9 @@ inline bool cpu_has_avx512() noexcept {
 }
 #endif
 
-inline int thread_count() noexcept {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-inline int thread_id() noexcept {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-inline int team_size() noexcept {
-#ifdef _OPENMP
-  return omp_get_num_threads();
-#else
-  return 1;
-#endif
-}
+using awj::detail::team_size;
+using awj::detail::thread_count;
+using awj::detail::thread_id;
 
 /// Stable, deterministic, parallel counting sort of the permutation `in` by digit(in[k]) in
 /// [0, bins): out receives the sorted permutation; if start is non-null, start[b] is the first
