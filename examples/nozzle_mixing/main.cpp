@@ -47,6 +47,9 @@ int main(int argc, char** argv) try {
   c.end_us = args.number("--end-us", 0.0, "simulated time; 0: the fidelity's default", 0.0, 1e5);
   c.segments = static_cast<int>(args.integer("--segments", 48, "nozzle mesh nodes around the axis", 12, 256));
   c.flow_stress_GPa = args.number("--wall-flow-stress-GPa", 6.0, "Finnie flow stress p of the tungsten-carbide wall", 0.1, 100.0);
+  c.jet_spreading_deg = args.number("--jet-spreading-deg", 2.0, "DEM rungs: half-angle of the prescribed free jet (2: a water jet in air; 0: a coherent core, like the SPH jet)", 0.0, 20.0);
+  c.tube_water = args.text("--tube-water", "spray", "DEM rungs: the prescribed water in the focusing tube fills the bore, only the jet's radius (still air around it), or the bore as a spray at the jet's mass flow",
+                           {"filled", "jet", "spray"});
   c.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, "random seed of the injector", 0, 1LL << 62));
   c.frames = static_cast<int>(args.integer("--frames", 20, "VTK frames over the run (0: none)", 0, 10000));
   c.inject_at = args.text("--inject-at", "auto",

@@ -27,6 +27,8 @@ struct nozzle_case {
   double pressure_MPa = 0, jet_speed_m_s = 600, Cv = 1.0;
   double abrasive_kg_min = 0.18, water_kg_min = 0, feed_speed_m_s = 10;
   double end_us = 0, flow_stress_GPa = 6.0;
+  double jet_spreading_deg = 2.0;    ///< half-angle of the prescribed free jet (coupling::nozzle_jet_params)
+  std::string tube_water = "spray";  ///< the prescribed water in the focusing tube: "filled" (the bore), "jet" (the jet's radius) or "spray" (the bore at the jet's mass flow)
   int segments = 48, frames = 20;
   std::uint64_t seed = 1;
   std::string inject_at = "auto";  ///< "auto": outer for one-way, junction for two-way; "outer": the side inlet's outer opening; "junction": 1 mm before it meets the chamber
@@ -141,7 +143,35 @@ inline models::tube_flow_result tube_ode(const nozzle_case& c, const geometry::N
   in.grain_density_kg_m3 = 4100;
   in.abrasive_mass_flow_kg_s = units::kg_per_min(c.abrasive_kg_min);
   in.initial_grain_speed_m_s = std::min(c.feed_speed_m_s, j.speed_m_s);
+  // the tube's water as the DEM rungs see it (--tube-water): a spray pushes by droplet impaction,
+  // a continuum (filled) by Schiller-Naumann drag
+  if (c.tube_water == "spray") {
+    in.water_as_spray = true;
+    return models::accelerate_grains(in, coupling::DropletImpaction{});
+  }
   return models::accelerate_grains(in, coupling::SchillerNaumann{});
+}
+
+/// The prescribed water of the DEM rungs (one-way, and the two-way rung's spin-up and tail): the
+/// free jet from the orifice exit at the jet speed, and in the focusing tube the reduced model's
+/// water speed, over the bore (--tube-water filled), the jet's radius (jet) or the bore as a
+/// spray at the jet's mass flow (spray).
+inline coupling::nozzle_jet_params jet_field(const nozzle_case& c, const geometry::Nozzle& nz, const jet_inputs& j,
+                                             const models::tube_flow_result& ode) {
+  const auto& np = nz.params;
+  coupling::nozzle_jet_params jp;
+  jp.z_orifice_exit_m = nz.z_chamber_top_m;
+  jp.z_tube_start_m = nz.z_tube_start_m;
+  jp.z_exit_m = nz.z_exit_m;
+  jp.orifice_radius_m = np.orifice_diameter_m / 2;
+  jp.tube_radius_m = np.tube_diameter_m / 2;
+  jp.jet_speed_m_s = j.speed_m_s;
+  jp.water_mass_flow_kg_s = j.water_kg_s;
+  jp.spreading_half_angle_rad = c.jet_spreading_deg * units::pi / 180;
+  using twm = coupling::nozzle_jet_params::tube_water_model;
+  jp.tube_water = c.tube_water == "jet" ? twm::jet : c.tube_water == "spray" ? twm::spray : twm::filled;
+  for (std::size_t k = 0; k < ode.x_m.size(); ++k) jp.tube_speed_profile.emplace_back(ode.x_m[k], ode.water_speed_m_s[k]);
+  return jp;
 }
 
 /// Mean diameter of the exited grains of a class, and the mean exit speed by diameter band: the
@@ -311,6 +341,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
 
   io::json_object s;
   s.set("fidelity", c.fidelity);
+  s.set("jet_spreading_deg", c.jet_spreading_deg).set("tube_water", c.tube_water);
   s.set("water_inlet_speed_m_s", j.speed_m_s);
   s.set("water_mass_flow_kg_min", units::to_kg_per_min(j.water_kg_s));
   s.set("abrasive_mass_flow_kg_min", c.abrasive_kg_min);
@@ -318,6 +349,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
   std::string line;
 
   if (c.fidelity == "reduced") {
+    if (c.tube_water == "jet")
+      throw invalid_argument("--tube-water", c.tube_water, "filled|spray with --fidelity reduced (the 1-D model has no jet radius)");
     // Rung (i): the ODE alone. One grain size, no walls: no classes, no wear.
     s.set("water_exit_speed_m_s", ode.exit_water_speed_m_s);
     stats one;
@@ -335,15 +368,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     // Rung (ii): DEM grains in the prescribed jet. A few hundred grains: the DEM and the drag
     // coupling run their loops serially below 1024 / 4096 grains (an OpenMP region per loop would
     // cost more than the loop), so the thread count does not matter here.
-    coupling::nozzle_jet_params jp;
-    jp.z_orifice_exit_m = nz.z_chamber_top_m;
-    jp.z_tube_start_m = nz.z_tube_start_m;
-    jp.z_exit_m = nz.z_exit_m;
-    jp.orifice_radius_m = np.orifice_diameter_m / 2;
-    jp.tube_radius_m = np.tube_diameter_m / 2;
-    jp.jet_speed_m_s = j.speed_m_s;
-    for (std::size_t k = 0; k < ode.x_m.size(); ++k) jp.tube_speed_profile.emplace_back(ode.x_m[k], ode.water_speed_m_s[k]);
-    coupling::NozzleJetField field(jp);
+    const coupling::NozzleJetField field(jet_field(c, nz, j, ode));
 
     dem::solver_options opt;
     opt.gravity_m_s2 = vec3(0, 0, units::g_m_s2);  // the cutting head points down: +z is down

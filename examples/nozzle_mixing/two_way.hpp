@@ -169,15 +169,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   namespace fs = std::filesystem;
   const fs::path out(c.out);
   const auto& np = nz.params;
-  coupling::nozzle_jet_params jp;
-  jp.z_orifice_exit_m = nz.z_chamber_top_m;
-  jp.z_tube_start_m = nz.z_tube_start_m;
-  jp.z_exit_m = nz.z_exit_m;
-  jp.orifice_radius_m = np.orifice_diameter_m / 2;
-  jp.tube_radius_m = np.tube_diameter_m / 2;
-  jp.jet_speed_m_s = j.speed_m_s;
-  for (std::size_t k = 0; k < ode.x_m.size(); ++k) jp.tube_speed_profile.emplace_back(ode.x_m[k], ode.water_speed_m_s[k]);
-  const coupling::NozzleJetField field(jp);
+  const coupling::NozzleJetField field(jet_field(c, nz, j, ode));
   water_source ws{&field, nullptr};
 
   const auto walls = wall_only(nz);

@@ -71,6 +71,22 @@ struct DiFelice {
   }
 };
 
+/// A grain in a spray of droplets: fluid_fraction is the droplets' volume fraction alpha and
+/// fluid_density_kg_m3 their density. The force is the momentum flux of the droplets the grain's
+/// cross-section sweeps, all of it deposited:
+///   F = alpha rho (pi d^2 / 4) |w| w,
+/// that is the drag of a continuum of density alpha rho with Cd = 2. It holds for droplets much
+/// smaller than the grain and too fast to follow the flow around it (inertial impaction; a
+/// liquid droplet spreads on impact rather than rebounding), the dilute spray a water jet
+/// becomes once it has broken up (the nozzle's focusing tube, coupling::NozzleJetField). Viscosity
+/// does not enter.
+struct DropletImpaction {
+  vec3 force_N(const drag_state& s, const vec3& slip_m_s) const noexcept {
+    const real area = units::pi * s.grain_diameter_m * s.grain_diameter_m / 4.0;
+    return s.fluid_fraction * s.fluid_density_kg_m3 * area * slip_m_s.norm() * slip_m_s;
+  }
+};
+
 /// Checks a drag_state; throws invalid_argument naming the field.
 inline void validate(const drag_state& s) {
   require_positive("fluid_density_kg_m3", s.fluid_density_kg_m3);

@@ -8,13 +8,26 @@
 //
 // NozzleJetField is the field of the AWJ cutting head (Du et al.'s nozzle; axis z, orifice at
 // z = 0, flow toward +z): a free water jet from the orifice exit, of radius
-// r_j(z) = r_orifice + (z - z_orifice_exit) tan(beta), at the jet speed, in still air; from the
-// focusing tube entrance on, the water (with the entrained air) fills the tube and moves at the
-// water speed of the reduced model's profile v(z) (models::accelerate_grains), so that grains in
-// the tube see the same water as the one-dimensional ODE and the two rungs can be compared.
+// r_j(z) = r_orifice + (z - z_orifice_exit) tan(beta), at the jet speed, in still air. In the
+// focusing tube the water moves at the water speed of the reduced model's profile v(z)
+// (models::accelerate_grains), so that grains in the tube see the same water speed as the
+// one-dimensional ODE and the rungs can be compared. Where the water is in the tube is a choice
+// (tube_water_model):
+// - filled (the default): the water (with the entrained air) fills the bore;
+// - jet: the free jet goes on into the tube with its radius r_j(z), capped at the bore; a grain off
+//   it is in still air (the study's SPH jet, and the SPH of our two-way window before grains
+//   disturb it: water without air stays a coherent core of about the orifice's diameter);
+// - spray: the water is spread over the whole bore as a spray, at the volume fraction that carries
+//   the jet's mass flow, alpha(z) = r_o^2 U / (R_t^2 v(z)) (capped at 1); a grain is pushed by
+//   the momentum flux of the droplets it meets (coupling::DropletImpaction). With
+//   water_mass_flow_kg_s given, alpha = m_w / (rho_w v(z) pi R_t^2) instead (a jet whose vena
+//   contracta is narrower than the orifice). This is what the
+//   two-way window's SPH water does once grains disturb it: within 1-2 mm of the tube entrance its
+//   particles spread over the bore at the jet's mass flow (docs/validation.md).
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <span>
 #include <utility>
 #include <vector>
@@ -32,7 +45,10 @@ struct flow_sample {
   real density_kg_m3 = 1.2;
   real viscosity_Pa_s = 1.8e-5;
   real fluid_fraction = 1.0;
-  bool water = false;  ///< true inside the water (jet core or filled tube)
+  bool water = false;  ///< true inside the water (the jet, or the tube's water)
+  /// > 0: the water here is a spray of droplets at this volume fraction (density_kg_m3 is then
+  /// the water's own); PrescribedFlowDrag applies DropletImpaction there instead of its drag law
+  real spray_fraction = 0;
 };
 
 template <class F>
@@ -52,6 +68,11 @@ struct nozzle_jet_params {
   real water_viscosity_Pa_s = 1.0e-3;
   real air_density_kg_m3 = 1.2;
   real air_viscosity_Pa_s = 1.8e-5;
+  /// where the water is in the focusing tube (header): the whole bore, the jet's radius, or a spray
+  /// over the bore at the jet's mass flow
+  enum class tube_water_model { filled, jet, spray };
+  tube_water_model tube_water = tube_water_model::filled;
+  real water_mass_flow_kg_s = 0;  ///< spray: the water's mass flow (0: the orifice area at the jet speed)
   /// water speed along the tube: (z_m, speed_m_s) pairs, increasing z; empty: jet_speed_m_s
   std::vector<std::pair<real, real>> tube_speed_profile;
 
@@ -69,6 +90,7 @@ struct nozzle_jet_params {
     require_positive("water_viscosity_Pa_s", water_viscosity_Pa_s);
     require_positive("air_density_kg_m3", air_density_kg_m3);
     require_positive("air_viscosity_Pa_s", air_viscosity_Pa_s);
+    require_non_negative("water_mass_flow_kg_s", water_mass_flow_kg_s);
     for (std::size_t k = 0; k < tube_speed_profile.size(); ++k) {
       require_positive("tube_speed_profile speed", tube_speed_profile[k].second);
       if (k && !(tube_speed_profile[k].first > tube_speed_profile[k - 1].first))
@@ -78,6 +100,8 @@ struct nozzle_jet_params {
 };
 
 class NozzleJetField {
+  using model = nozzle_jet_params::tube_water_model;
+
  public:
   explicit NozzleJetField(nozzle_jet_params p) : p_(std::move(p)) { p_.validate(); }
 
@@ -86,17 +110,28 @@ class NozzleJetField {
     s.density_kg_m3 = p_.air_density_kg_m3;
     s.viscosity_Pa_s = p_.air_viscosity_Pa_s;
     const real z = x.z(), r = std::hypot(x.x(), x.y());
-    if (z >= p_.z_tube_start_m) {
-      s.water = r <= p_.tube_radius_m;
+    const bool tube = z >= p_.z_tube_start_m;
+    if (tube) {
+      s.water = r <= (p_.tube_water == model::jet ? std::min(p_.tube_radius_m, jet_radius_m(z)) : p_.tube_radius_m);
     } else if (z >= p_.z_orifice_exit_m) {
       s.water = r <= jet_radius_m(z);
     }
     if (s.water) {
+      const real v = water_speed_m_s(z);
       s.density_kg_m3 = p_.water_density_kg_m3;
+      if (tube && p_.tube_water == model::spray) s.spray_fraction = spray_fraction(v);
       s.viscosity_Pa_s = p_.water_viscosity_Pa_s;
-      s.velocity_m_s = vec3(0, 0, water_speed_m_s(z));
+      s.velocity_m_s = vec3(0, 0, v);
     }
     return s;
+  }
+  /// Water volume fraction of the spray model at water speed v_m_s: the jet's mass flow (given, or
+  /// the orifice area at the jet speed) spread over the bore, capped at 1.
+  real spray_fraction(real v_m_s) const noexcept {
+    const real ro = p_.orifice_radius_m, rt = p_.tube_radius_m;
+    const real a = p_.water_mass_flow_kg_s > 0 ? p_.water_mass_flow_kg_s / (p_.water_density_kg_m3 * v_m_s * std::numbers::pi_v<real> * rt * rt)
+                                               : ro * ro * p_.jet_speed_m_s / (rt * rt * v_m_s);
+    return std::min<real>(1, a);
   }
   real jet_radius_m(real z) const noexcept {
     return p_.orifice_radius_m + std::max<real>(0, z - p_.z_orifice_exit_m) * std::tan(p_.spreading_half_angle_rad);
@@ -125,7 +160,7 @@ struct UniformFlow {
   vec3 velocity_m_s = vec3::Zero();
   real density_kg_m3 = 998.2;
   real viscosity_Pa_s = 1.0e-3;
-  flow_sample sample(const vec3&) const noexcept { return {velocity_m_s, density_kg_m3, viscosity_Pa_s, 1.0, true}; }
+  flow_sample sample(const vec3&) const noexcept { return {velocity_m_s, density_kg_m3, viscosity_Pa_s, 1.0, true, 0}; }
 };
 
 /// Simulation coupling: drag from a prescribed field on the DEM grains (one-way).
@@ -150,8 +185,13 @@ class PrescribedFlowDrag {
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (index_t i = 0; i < n; ++i) {
       const flow_sample s = field_.sample(x[i]);
-      const drag_state st{s.density_kg_m3, s.viscosity_Pa_s, s.fluid_fraction, 2 * rad[i]};
-      f[i] = drag_.force_N(st, s.velocity_m_s - v[i]);
+      if (s.spray_fraction > 0) {
+        const drag_state st{s.density_kg_m3, s.viscosity_Pa_s, s.spray_fraction, 2 * rad[i]};
+        f[i] = DropletImpaction{}.force_N(st, s.velocity_m_s - v[i]);
+      } else {
+        const drag_state st{s.density_kg_m3, s.viscosity_Pa_s, s.fluid_fraction, 2 * rad[i]};
+        f[i] = drag_.force_N(st, s.velocity_m_s - v[i]);
+      }
     }
   }
   const Field& field() const noexcept { return field_; }

@@ -18,7 +18,13 @@
 //   r.exit_grain_speed_m_s, r.exit_water_speed_m_s, r.x_m[i], r.grain_speed_m_s[i], ...
 //
 // The same inputs are what a DEM-in-prescribed-jet run needs (issue 7 compares the two).
+//
+// With `water_as_spray` the water does not fill the tube as a continuum: it crosses the bore as a
+// spray at the volume fraction that carries its mass flow, alpha = m_dot_water / (rho_w v A_tube)
+// (capped at 1), and the drag law is given that fraction as drag_state::fluid_fraction; the law
+// for it is coupling::DropletImpaction (coupling::NozzleJetField's spray model, docs/coupling.md).
 #pragma once
+#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -44,6 +50,7 @@ struct tube_flow_inputs {
   double initial_grain_speed_m_s = 10.0;      ///< grain speed at the tube entry (> 0: the ODE is in x)
   double water_density_kg_m3 = 998.2;
   double water_viscosity_Pa_s = 1.0e-3;
+  bool water_as_spray = false;  ///< the water as a spray over the bore (header); use coupling::DropletImpaction
 
   /// Throws awj::invalid_argument naming the first bad field.
   void validate() const {
@@ -100,7 +107,9 @@ class GrainAcceleration {
   /// d/dx of {u, v}.
   void operator()(const state& s, state& dsdx, double /*x*/) const {
     const double u = s[0], v = s[1];
-    const double F = drag_.force_N(ds_, vec3(v - u, 0.0, 0.0)).x();
+    coupling::drag_state ds = ds_;
+    if (in_.water_as_spray) ds.fluid_fraction = spray_fraction(v);
+    const double F = drag_.force_N(ds, vec3(v - u, 0.0, 0.0)).x();
     const double dudx = F / (m_p_ * u);
     dsdx[0] = dudx;
     dsdx[1] = -R_ * dudx;
@@ -146,6 +155,11 @@ class GrainAcceleration {
 
   double loading_ratio() const noexcept { return R_; }
   double grain_mass_kg() const noexcept { return m_p_; }
+  /// Volume fraction of the water spread over the bore at water speed v_m_s (water_as_spray).
+  double spray_fraction(double v_m_s) const noexcept {
+    const double a = in_.tube_diameter_m * in_.tube_diameter_m * units::pi / 4;
+    return std::min(1.0, in_.water_mass_flow_kg_s / (in_.water_density_kg_m3 * v_m_s * a));
+  }
 
  private:
   tube_flow_inputs in_;

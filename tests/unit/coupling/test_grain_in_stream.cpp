@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <numbers>
 #include <awj/coupling/drag.hpp>
 #include <awj/coupling/nozzle_tracking.hpp>
 #include <awj/coupling/prescribed_flow.hpp>
@@ -199,4 +200,142 @@ TEST_CASE("coupling: the nozzle tracker counts a grain pressed across a facet ed
   CHECK(ratio == doctest::Approx(1.0).epsilon(1e-9));
   CHECK(impacts == 2);
   CHECK(same == 1);
+}
+
+TEST_CASE("coupling: the nozzle jet field puts the tube's water over the bore - on the jet's radius - or as a spray carrying the jet's mass flow") {
+  // The Table 1 nozzle's numbers: orifice 0.33 mm, bore 1.02 mm, jet from the chamber roof at
+  // z = 1 mm, tube from 14.45 mm; water slowing from 590 to 555 m/s along the tube.
+  coupling::nozzle_jet_params p;
+  p.z_orifice_exit_m = 1e-3;
+  p.z_tube_start_m = 14.45e-3;
+  p.z_exit_m = 90.65e-3;
+  p.orifice_radius_m = 0.165e-3;
+  p.tube_radius_m = 0.51e-3;
+  p.jet_speed_m_s = 600;
+  p.spreading_half_angle_rad = 0;  // a coherent jet: its radius stays the orifice's
+  p.tube_speed_profile = {{0.0, 590.0}, {76.2e-3, 555.0}};
+  using m = coupling::nozzle_jet_params::tube_water_model;
+  const vec3 axis(0, 0, 40e-3), off(0.4e-3, 0, 40e-3), chamber_off(0.4e-3, 0, 10e-3);
+  const double v_at = 590 + (40e-3 - 14.45e-3) / 76.2e-3 * (555 - 590);  // the profile, linear between its points
+  {
+    p.tube_water = m::filled;
+    const coupling::NozzleJetField f(p);
+    CHECK(f.sample(axis).water);
+    CHECK(f.sample(off).water);  // 0.4 mm off the axis: inside the 0.51 mm bore
+    CHECK(f.sample(off).density_kg_m3 == 998.2);
+    CHECK(f.sample(off).velocity_m_s.z() == doctest::Approx(v_at).epsilon(1e-12));
+    CHECK_FALSE(f.sample(chamber_off).water);  // in the chamber only the jet is water
+    CHECK(f.sample(vec3(0.1e-3, 0, 10e-3)).velocity_m_s.z() == 600);
+  }
+  {
+    p.tube_water = m::jet;
+    const coupling::NozzleJetField f(p);
+    CHECK(f.sample(axis).water);
+    CHECK(f.sample(vec3(0.16e-3, 0, 40e-3)).water);
+    CHECK_FALSE(f.sample(off).water);  // outside the 0.165 mm core: still air
+    CHECK(f.sample(off).density_kg_m3 == 1.2);
+    CHECK(f.sample(off).velocity_m_s.norm() == 0);
+  }
+  {
+    p.tube_water = m::spray;
+    const coupling::NozzleJetField f(p);
+    const auto s = f.sample(off);
+    CHECK(s.water);
+    CHECK(s.density_kg_m3 == 998.2);  // the droplets' own density; the fraction says how many
+    // mass flux: alpha rho_w v over the bore equals rho_w v_jet over the orifice, to round-off
+    CHECK(s.spray_fraction * v_at * 0.51e-3 * 0.51e-3 == doctest::Approx(600 * 0.165e-3 * 0.165e-3).epsilon(1e-12));
+    CHECK(f.sample(vec3(0.1e-3, 0, 10e-3)).spray_fraction == 0);  // the chamber's jet is solid water
+    // a given mass flow sets the fraction instead (a vena contracta of Cd = 0.7)
+    p.water_mass_flow_kg_s = 0.7 * 998.2 * std::numbers::pi * 0.165e-3 * 0.165e-3 * 600;
+    const coupling::NozzleJetField g(p);
+    CHECK(g.sample(off).spray_fraction == doctest::Approx(0.7 * s.spray_fraction).epsilon(1e-12));
+    // a mass flow that would need more than the bore is capped at solid water
+    p.water_mass_flow_kg_s = 1.0;
+    CHECK(coupling::NozzleJetField(p).sample(off).spray_fraction == 1);
+  }
+  p.water_mass_flow_kg_s = -1;
+  CHECK_THROWS_WITH_AS(coupling::NozzleJetField{p}, doctest::Contains("water_mass_flow_kg_s"), invalid_argument);
+}
+
+namespace {
+// A uniform spray of droplets (volume fraction alpha) moving at 600 m/s.
+struct uniform_spray {
+  double alpha;
+  coupling::flow_sample sample(const vec3&) const noexcept {
+    coupling::flow_sample s;
+    s.velocity_m_s = vec3(0, 0, 600);
+    s.density_kg_m3 = 998.2;
+    s.viscosity_Pa_s = 1e-3;
+    s.water = true;
+    s.spray_fraction = alpha;
+    return s;
+  }
+};
+}  // namespace
+
+TEST_CASE("coupling: a grain in a spray accelerates as the droplets' momentum flux predicts, within 1 %") {
+  // du/dt = k (U - u)^2 with k = alpha rho_w (pi d^2 / 4) / m has the closed form
+  // u(t) = U - U / (1 + k U t). The DEM holds the force constant over each step (explicit): an
+  // O(dt / tau) error, dt ~ 5 ns against tau = 1 / (k U), about 15 us here: far inside the 1 %.
+  const double alpha = 0.08, U = 600, d = 180e-6, m = 4100 * units::pi * d * d * d / 6;
+  const double k = alpha * 998.2 * units::pi * d * d / 4 / m;
+  dem::solver_options o;
+  o.max_impact_speed_m_s = 600;
+  dem::Solver<Law> g(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+  g.add_grain(vec3::Zero(), vec3::Zero(), d / 2, 4100);
+  Simulation sim(none{}, std::move(g), none{}, coupling::PrescribedFlowDrag<uniform_spray, coupling::SchillerNaumann>(uniform_spray{alpha}, {}));
+  int checked = 0;
+  sim.run(
+      20e-6,
+      [&](auto& s) {
+        if (s.time_s() <= 0) return;
+        const double u = s.dem().grains().template span<field::velocity<3>>()[0].z();
+        CHECK(u == doctest::Approx(U - U / (1 + k * U * s.time_s())).epsilon(0.01));
+        ++checked;
+      },
+      2e-6);
+  CHECK(checked >= 9);
+  // and the continuum drag of water at the same mixture density would be weaker: Cd = 2 against
+  // Schiller-Naumann's 0.44 in the Newton regime
+  const coupling::drag_state st{alpha * 998.2, 1e-3, 1.0, d};
+  CHECK(coupling::DropletImpaction{}.force_N({998.2, 1e-3, alpha, d}, vec3(0, 0, 100)).z() ==
+        doctest::Approx(2 / 0.44 * coupling::SchillerNaumann{}.force_N(st, vec3(0, 0, 100)).z()).epsilon(1e-12));
+}
+
+TEST_CASE("coupling: the focusing-tube ODE with the water as a spray follows the closed form of droplet impaction at zero loading") {
+  // Zero loading: the water keeps U = 600 m/s, alpha = m_w / (rho_w U A_tube) = 0.08 along the
+  // tube. du/dt = k (U - u)^2 gives u(t) = U - U / (1 + k U t) and x(t) = U t - ln(1 + k U t) / k;
+  // the ODE integrates du/dx = F / (m u) in x from u0 = 10 m/s. Compare at the x the closed form
+  // reaches from u0 (its time origin shifted accordingly). The ODE runs at 1e-10 relative
+  // tolerance, so 1e-6 is a fact of the method, not of today's output.
+  models::tube_flow_inputs in;
+  const double U = 600, A = units::pi * in.tube_diameter_m * in.tube_diameter_m / 4, alpha = 0.08;
+  in.water_speed_m_s = U;
+  in.water_mass_flow_kg_s = alpha * in.water_density_kg_m3 * U * A;
+  in.abrasive_mass_flow_kg_s = 0;
+  in.initial_grain_speed_m_s = 10;
+  in.water_as_spray = true;
+  const auto r = models::accelerate_grains(in, coupling::DropletImpaction{});
+  const double d = in.grain_diameter_m, m = in.grain_density_kg_m3 * units::pi * d * d * d / 6;
+  const double k = alpha * in.water_density_kg_m3 * units::pi * d * d / 4 / m;
+  auto u_of = [&](double t) { return U - U / (1 + k * U * t); };
+  auto x_of = [&](double t) { return U * t - std::log(1 + k * U * t) / k; };
+  const double t0 = (U / (U - 10) - 1) / (k * U);  // u(t0) = 10 m/s
+  int checked = 0;
+  for (double t = t0 + 10e-6; x_of(t) - x_of(t0) < in.tube_length_m; t += 10e-6) {
+    const double x = x_of(t) - x_of(t0);
+    std::size_t i = 1;
+    while (i + 1 < r.x_m.size() && r.x_m[i] < x) ++i;
+    const double w = (x - r.x_m[i - 1]) / (r.x_m[i] - r.x_m[i - 1]);
+    const double u_ode = r.grain_speed_m_s[i - 1] + w * (r.grain_speed_m_s[i] - r.grain_speed_m_s[i - 1]);
+    // linear interpolation between profile points 0.38 mm apart: the curvature of u(x) bounds its
+    // error to about 1e-4 relative where the grain accelerates hardest; use 1e-3
+    CHECK(u_ode == doctest::Approx(u_of(t)).epsilon(1e-3));
+    ++checked;
+  }
+  CHECK(checked >= 5);
+  CHECK(r.exit_water_speed_m_s == U);  // zero loading: the water gives nothing away
+  // the continuum drag of the same water (filled tube) leaves a grain much closer to the water
+  in.water_as_spray = false;
+  CHECK(models::accelerate_grains(in, coupling::SchillerNaumann{}).exit_grain_speed_m_s > r.exit_grain_speed_m_s + 10);
 }
