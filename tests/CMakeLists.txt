@@ -7,6 +7,9 @@
 #                              tests are all slow says so on a line "// awj-test: slow-only";
 #                              with AWJ_BUILD_SLOW_ONLY_TESTS=OFF (the sanitizer preset) it is not
 #                              even compiled (its tests would be skipped there anyway).
+#                              The label `sanitizer_long` marks a test that is quick in Release
+#                              but long under ASan while other tests run its code paths there;
+#                              the sanitizer preset skips it.
 #  compile_fail/*.cpp       -> must NOT compile; the test passes when the build fails with the
 #                              message given on the file's "// expect:" line.
 #  link/                    -> every public header included from two translation units, linked.
@@ -18,12 +21,20 @@ add_library(awj_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(awj_doctest_main PUBLIC awj_project_options doctest::doctest)
 
 option(AWJ_BUILD_SLOW_ONLY_TESTS "Compile the test files marked '// awj-test: slow-only'" ON)
+# The docs area (tests/unit/docs: every code block of docs/ compiled and run) checks that the docs
+# are true, which the Release suite shows; its code paths are the public API that the other areas
+# run under the sanitizers anyway. Off in the sanitizer preset: it is the second most costly file
+# to compile there (177 s of the 607 s ASan build, session 7) for tests that run in under 1 s.
+option(AWJ_BUILD_DOCS_TEST "Build the docs area (tests/unit/docs)" ON)
 file(GLOB _awj_areas LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 foreach(_dir ${_awj_areas})
   if(NOT IS_DIRECTORY ${_dir})
     continue()
   endif()
   get_filename_component(_area ${_dir} NAME)
+  if(_area STREQUAL "docs" AND NOT AWJ_BUILD_DOCS_TEST)
+    continue()
+  endif()
   file(GLOB _srcs CONFIGURE_DEPENDS ${_dir}/*.cpp)
   if(NOT AWJ_BUILD_SLOW_ONLY_TESTS)
     foreach(_src ${_srcs})

@@ -158,19 +158,11 @@ inline models::tube_flow_result tube_ode(const nozzle_case& c, const geometry::N
 /// spray at the jet's mass flow (spray).
 inline coupling::nozzle_jet_params jet_field(const nozzle_case& c, const geometry::Nozzle& nz, const jet_inputs& j,
                                              const models::tube_flow_result& ode) {
-  const auto& np = nz.params;
-  coupling::nozzle_jet_params jp;
-  jp.z_orifice_exit_m = nz.z_chamber_top_m;
-  jp.z_tube_start_m = nz.z_tube_start_m;
-  jp.z_exit_m = nz.z_exit_m;
-  jp.orifice_radius_m = np.orifice_diameter_m / 2;
-  jp.tube_radius_m = np.tube_diameter_m / 2;
-  jp.jet_speed_m_s = j.speed_m_s;
+  coupling::nozzle_jet_params jp = coupling::nozzle_jet_params_for(nz, j.speed_m_s, ode.x_m, ode.water_speed_m_s);
   jp.water_mass_flow_kg_s = j.water_kg_s;
   jp.spreading_half_angle_rad = c.jet_spreading_deg * units::pi / 180;
   using twm = coupling::nozzle_jet_params::tube_water_model;
   jp.tube_water = c.tube_water == "jet" ? twm::jet : c.tube_water == "spray" ? twm::spray : twm::filled;
-  for (std::size_t k = 0; k < ode.x_m.size(); ++k) jp.tube_speed_profile.emplace_back(ode.x_m[k], ode.water_speed_m_s[k]);
   return jp;
 }
 

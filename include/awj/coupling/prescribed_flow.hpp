@@ -35,6 +35,7 @@
 #include "../core/errors.hpp"
 #include "../core/soa.hpp"
 #include "../core/types.hpp"
+#include "../geometry/nozzle.hpp"
 #include "drag.hpp"
 
 namespace awj::coupling {
@@ -98,6 +99,26 @@ struct nozzle_jet_params {
     }
   }
 };
+
+/// The field's parameters for a nozzle made by geometry::make_nozzle (orifice exit, tube entrance
+/// and exit, orifice and bore radii), a jet speed and the tube's water speed profile (positions
+/// from the tube entrance, e.g. models::tube_flow_result's x_m and water_speed_m_s); the other
+/// fields keep their defaults.
+inline nozzle_jet_params nozzle_jet_params_for(const geometry::Nozzle& nz, real jet_speed_m_s, std::span<const double> x_m,
+                                               std::span<const double> water_speed_m_s) {
+  if (x_m.size() != water_speed_m_s.size())
+    throw invalid_argument("water_speed_m_s size", static_cast<double>(water_speed_m_s.size()),
+                           "the size of x_m, " + awj::detail::to_text(static_cast<double>(x_m.size())));
+  nozzle_jet_params p;
+  p.z_orifice_exit_m = nz.z_chamber_top_m;
+  p.z_tube_start_m = nz.z_tube_start_m;
+  p.z_exit_m = nz.z_exit_m;
+  p.orifice_radius_m = nz.params.orifice_diameter_m / 2;
+  p.tube_radius_m = nz.params.tube_diameter_m / 2;
+  p.jet_speed_m_s = jet_speed_m_s;
+  for (std::size_t k = 0; k < x_m.size(); ++k) p.tube_speed_profile.emplace_back(x_m[k], water_speed_m_s[k]);
+  return p;
+}
 
 class NozzleJetField {
   using model = nozzle_jet_params::tube_water_model;

@@ -6,6 +6,7 @@
 #include <awj/coupling/nozzle_tracking.hpp>
 #include <awj/coupling/prescribed_flow.hpp>
 #include <awj/dem.hpp>
+#include <awj/geometry/nozzle.hpp>
 #include <awj/models/grain_acceleration.hpp>
 #include <awj/simulation.hpp>
 #include <awj/wear/finnie1960.hpp>
@@ -255,6 +256,18 @@ TEST_CASE("coupling: the nozzle jet field puts the tube's water over the bore - 
   }
   p.water_mass_flow_kg_s = -1;
   CHECK_THROWS_WITH_AS(coupling::NozzleJetField{p}, doctest::Contains("water_mass_flow_kg_s"), invalid_argument);
+  // the same geometry read off the Table 1 nozzle mesh's sections
+  const geometry::Nozzle nz = geometry::make_nozzle({});
+  const std::vector<double> x{0.0, 76.2e-3}, v{590.0, 555.0};
+  const auto q = coupling::nozzle_jet_params_for(nz, 600, x, v);
+  CHECK(q.z_orifice_exit_m == nz.z_chamber_top_m);
+  CHECK(q.z_tube_start_m == nz.z_tube_start_m);
+  CHECK(q.z_exit_m == nz.z_exit_m);
+  CHECK(q.orifice_radius_m == doctest::Approx(0.165e-3).epsilon(1e-12));
+  CHECK(q.tube_radius_m == doctest::Approx(0.51e-3).epsilon(1e-12));
+  CHECK(coupling::NozzleJetField(q).water_speed_m_s(nz.z_exit_m) == 555.0);
+  CHECK_THROWS_WITH_AS(coupling::nozzle_jet_params_for(nz, 600, x, std::vector<double>{590.0}), doctest::Contains("water_speed_m_s size"),
+                       invalid_argument);
 }
 
 namespace {

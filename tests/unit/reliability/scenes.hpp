@@ -160,15 +160,7 @@ struct nozzle_quick {
     in.abrasive_mass_flow_kg_s = abrasive_kg_s;
     in.initial_grain_speed_m_s = std::min<real>(feed_m_s, U);
     const auto ode = models::accelerate_grains(in, coupling::SchillerNaumann{});
-    coupling::nozzle_jet_params jp;
-    jp.z_orifice_exit_m = nz.z_chamber_top_m;
-    jp.z_tube_start_m = nz.z_tube_start_m;
-    jp.z_exit_m = nz.z_exit_m;
-    jp.orifice_radius_m = np.orifice_diameter_m / 2;
-    jp.tube_radius_m = np.tube_diameter_m / 2;
-    jp.jet_speed_m_s = U;
-    for (std::size_t k = 0; k < ode.x_m.size(); ++k) jp.tube_speed_profile.emplace_back(ode.x_m[k], ode.water_speed_m_s[k]);
-    field = std::make_unique<coupling::NozzleJetField>(jp);
+    field = std::make_unique<coupling::NozzleJetField>(coupling::nozzle_jet_params_for(nz, U, ode.x_m, ode.water_speed_m_s));
     const dem::elastic_material garnet{250e9, 0.27}, wc{550e9, 0.31};
     dem::solver_options opt;
     opt.gravity_m_s2 = vec3(0, 0, 9.81);

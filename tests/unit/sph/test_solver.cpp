@@ -97,7 +97,9 @@ TEST_CASE("sph: the detector reports a particle pushed inside a wall") {
   CHECK_THROWS_WITH_AS(t.sim.step(), doctest::Contains("depth inside a wall"), awj::instability_error);
 }
 
-TEST_CASE("sph: hydrostatic tank at the real sound speed holds rho g (H - z) and stays still" * doctest::test_suite("validation")) {
+// sanitizer_long: 3.6 s in Release, 47 s under ASan (session 7), the longest test there; its wall
+// and gravity paths run under ASan in the dam-break diffusion and wall-detector tests.
+TEST_CASE("sph: hydrostatic tank at the real sound speed holds rho g (H - z) and stays still" * doctest::test_suite("validation sanitizer_long")) {
   Tank t(20);
   for (int k = 0; k < 3000; ++k) t.sim.step();  // ~ 2.9 ms: about 11 acoustic periods 4 H / c0
   const auto x = t.sim.positions();
