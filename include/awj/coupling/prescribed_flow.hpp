@@ -13,7 +13,8 @@
 // (models::accelerate_grains), so that grains in the tube see the same water speed as the
 // one-dimensional ODE and the rungs can be compared. Where the water is in the tube is a choice
 // (tube_water_model):
-// - filled (the default): the water (with the entrained air) fills the bore;
+// - filled (the default here, as in the reduced model's default, the classical 1-D tube model;
+//   examples/nozzle_mixing takes spray): the water (with the entrained air) fills the bore;
 // - jet: the free jet goes on into the tube with its radius r_j(z), capped at the bore; a grain off
 //   it is in still air (the study's SPH jet, and the SPH of our two-way window before grains
 //   disturb it: water without air stays a coherent core of about the orifice's diameter);
@@ -21,9 +22,10 @@
 //   the jet's mass flow, alpha(z) = r_o^2 U / (R_t^2 v(z)) (capped at 1); a grain is pushed by
 //   the momentum flux of the droplets it meets (coupling::DropletImpaction). With
 //   water_mass_flow_kg_s given, alpha = m_w / (rho_w v(z) pi R_t^2) instead (a jet whose vena
-//   contracta is narrower than the orifice). This is what the
-//   two-way window's SPH water does once grains disturb it: within 1-2 mm of the tube entrance its
-//   particles spread over the bore at the jet's mass flow (docs/validation.md).
+//   contracta is narrower than the orifice). The two-way window's SPH water does this at times:
+//   when grains hit the jet, its particles 0.2-2.8 mm into the tube spread over the bore at the
+//   jet's mass flow, and between such events they are a coherent core (docs/validation.md, "The
+//   focusing tube's water, session 7").
 #pragma once
 #include <algorithm>
 #include <cmath>
