@@ -295,6 +295,15 @@ void wear_history_row(io::csv_table& t, double t_us, const Map& wear, const geom
          w.band.mean_depth_m, static_cast<double>(w.band.impacts), w.deepest_face >= 0 ? units::to_mm(walls.centroid(w.deepest_face).z()) : NAN,
          w.deepest_face >= 0 ? static_cast<double>(walls.region_of(w.deepest_face)) : -1.0, w.deepest_face_depth_m, p50, p90});
 }
+/// exits.csv: every grain that left through the exit plane: when, its id (the grain_id of
+/// wall_impacts.csv and trajectories.csv), class, diameter and speed.
+inline void save_exits(const std::vector<coupling::grain_exit>& exits, const std::filesystem::path& path) {
+  io::csv_table t({"t_us", "grain_id", "class", "diameter_um", "speed_m_s", "axial_speed_m_s"});
+  for (const auto& e : exits)
+    t.row({units::to_us(e.time_s), static_cast<double>(e.id), e.cls == coupling::grain_class::a_jet_first ? 1.0 : e.cls == coupling::grain_class::b_wall_first ? 2.0 : 0.0,
+           1e6 * std::cbrt(6 * e.mass_kg / (units::pi * 4100)), e.speed_m_s, e.axial_speed_m_s});
+  t.save(path);
+}
 /// wall_impacts.csv: every mesh impact (NozzleTracker's log), in the order the wear map took them.
 inline void save_impact_log(const std::vector<coupling::logged_impact>& log, const std::filesystem::path& path) {
   io::csv_table t({"t_us", "grain_id", "face", "region", "x_mm", "y_mm", "z_mm", "speed_m_s", "angle_deg", "diameter_um", "volume_m3", "same_impact"});
@@ -495,6 +504,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     traj.save(out / "trajectories.csv");
     wear_hist.save(out / "wear_history.csv");
     save_impact_log(tracker.impact_log(), out / "wall_impacts.csv");
+    save_exits(tracker.exits(), out / "exits.csv");
     line = "one-way: " + std::to_string(tracker.exits().size()) + " grains left at " + num_text(sa.mean) +
            " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) +
            "); deepest wear in " + worn_region;

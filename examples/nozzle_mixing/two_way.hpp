@@ -566,6 +566,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   traj.save(out / "trajectories.csv");
   wear_hist.save(out / "wear_history.csv");
   save_impact_log(tracker.impact_log(), out / "wall_impacts.csv");
+  save_exits(tracker.exits(), out / "exits.csv");
   series.save(out / "window_series.csv");
   {
     // one row per grain: which water it met first, when (us from the run's start) and where, its
