@@ -169,16 +169,17 @@ inline coupling::nozzle_jet_params jet_field(const nozzle_case& c, const geometr
 /// Mean diameter of the exited grains of a class, and the mean exit speed by diameter band: the
 /// exit slip of a grain grows with its diameter (docs/validation.md, nozzle section), so a class
 /// difference can be a size difference.
+/// Diameter (um) of a garnet grain of mass m_kg (the feed's 4100 kg/m3).
+inline double garnet_diameter_um(double m_kg) { return 1e6 * std::cbrt(6 * m_kg / (units::pi * 4100)); }
 template <class Exits>
 inline void size_breakdown(io::json_object& s, const Exits& exits) {
-  auto diameter_um = [](double m) { return 1e6 * std::cbrt(6 * m / (units::pi * 4100)); };
   double da = 0, db = 0;
   long long na = 0, nb = 0;
   const double edges[4] = {0, 170, 190, 1e9};
   double sum[3] = {0, 0, 0};
   long long cnt[3] = {0, 0, 0};
   for (const auto& e : exits) {
-    const double d = diameter_um(e.mass_kg);
+    const double d = garnet_diameter_um(e.mass_kg);
     if (e.cls == coupling::grain_class::a_jet_first) da += d, ++na;
     if (e.cls == coupling::grain_class::b_wall_first) db += d, ++nb;
     for (int k = 0; k < 3; ++k)
@@ -296,12 +297,13 @@ void wear_history_row(io::csv_table& t, double t_us, const Map& wear, const geom
          w.deepest_face >= 0 ? static_cast<double>(walls.region_of(w.deepest_face)) : -1.0, w.deepest_face_depth_m, p50, p90});
 }
 /// exits.csv: every grain that left through the exit plane: when, its id (the grain_id of
-/// wall_impacts.csv and trajectories.csv), class, diameter and speed.
+/// wall_impacts.csv and trajectories.csv), class (coupling::grain_class: 1 a, 2 b, 0 unknown),
+/// diameter and speed.
 inline void save_exits(const std::vector<coupling::grain_exit>& exits, const std::filesystem::path& path) {
   io::csv_table t({"t_us", "grain_id", "class", "diameter_um", "speed_m_s", "axial_speed_m_s"});
   for (const auto& e : exits)
-    t.row({units::to_us(e.time_s), static_cast<double>(e.id), e.cls == coupling::grain_class::a_jet_first ? 1.0 : e.cls == coupling::grain_class::b_wall_first ? 2.0 : 0.0,
-           1e6 * std::cbrt(6 * e.mass_kg / (units::pi * 4100)), e.speed_m_s, e.axial_speed_m_s});
+    t.row({units::to_us(e.time_s), static_cast<double>(e.id), static_cast<double>(e.cls), garnet_diameter_um(e.mass_kg), e.speed_m_s,
+           e.axial_speed_m_s});
   t.save(path);
 }
 /// wall_impacts.csv: every mesh impact (NozzleTracker's log), in the order the wear map took them.

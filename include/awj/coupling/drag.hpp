@@ -5,6 +5,7 @@
 //   F = 1/2 rho_f Cd (pi d^2 / 4) |w| w * correction(eps, Re),   Re = rho_f eps |w| d / mu.
 // Concept DragLaw: `vec3 force_N(const drag_state&, const vec3& slip_m_s) const`.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 
@@ -86,6 +87,13 @@ struct DropletImpaction {
     return s.fluid_fraction * s.fluid_density_kg_m3 * area * slip_m_s.norm() * slip_m_s;
   }
 };
+
+/// Volume fraction of a water flow spread over a cross-section as a spray: the mass flow
+/// m_w = alpha rho_w v A that it carries at speed v, capped at 1 (solid water). The spray models of
+/// coupling::NozzleJetField and models::tube_flow_inputs::water_as_spray.
+inline real spray_volume_fraction(real mass_flow_kg_s, real density_kg_m3, real speed_m_s, real area_m2) noexcept {
+  return std::min<real>(1, mass_flow_kg_s / (density_kg_m3 * speed_m_s * area_m2));
+}
 
 /// Checks a drag_state; throws invalid_argument naming the field.
 inline void validate(const drag_state& s) {

@@ -29,7 +29,6 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <span>
 #include <utility>
 #include <vector>
@@ -152,9 +151,8 @@ class NozzleJetField {
   /// the orifice area at the jet speed) spread over the bore, capped at 1.
   real spray_fraction(real v_m_s) const noexcept {
     const real ro = p_.orifice_radius_m, rt = p_.tube_radius_m;
-    const real a = p_.water_mass_flow_kg_s > 0 ? p_.water_mass_flow_kg_s / (p_.water_density_kg_m3 * v_m_s * std::numbers::pi_v<real> * rt * rt)
-                                               : ro * ro * p_.jet_speed_m_s / (rt * rt * v_m_s);
-    return std::min<real>(1, a);
+    const real m_w = p_.water_mass_flow_kg_s > 0 ? p_.water_mass_flow_kg_s : p_.water_density_kg_m3 * units::pi * ro * ro * p_.jet_speed_m_s;
+    return spray_volume_fraction(m_w, p_.water_density_kg_m3, v_m_s, units::pi * rt * rt);
   }
   real jet_radius_m(real z) const noexcept {
     return p_.orifice_radius_m + std::max<real>(0, z - p_.z_orifice_exit_m) * std::tan(p_.spreading_half_angle_rad);

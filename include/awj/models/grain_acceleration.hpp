@@ -24,7 +24,6 @@
 // (capped at 1), and the drag law is given that fraction as drag_state::fluid_fraction; the law
 // for it is coupling::DropletImpaction (coupling::NozzleJetField's spray model, docs/coupling.md).
 #pragma once
-#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -157,8 +156,8 @@ class GrainAcceleration {
   double grain_mass_kg() const noexcept { return m_p_; }
   /// Volume fraction of the water spread over the bore at water speed v_m_s (water_as_spray).
   double spray_fraction(double v_m_s) const noexcept {
-    const double a = in_.tube_diameter_m * in_.tube_diameter_m * units::pi / 4;
-    return std::min(1.0, in_.water_mass_flow_kg_s / (in_.water_density_kg_m3 * v_m_s * a));
+    return coupling::spray_volume_fraction(in_.water_mass_flow_kg_s, in_.water_density_kg_m3, v_m_s,
+                                           in_.tube_diameter_m * in_.tube_diameter_m * units::pi / 4);
   }
 
  private:

@@ -289,7 +289,7 @@ struct uniform_spray {
 TEST_CASE("coupling: a grain in a spray accelerates as the droplets' momentum flux predicts, within 1 %") {
   // du/dt = k (U - u)^2 with k = alpha rho_w (pi d^2 / 4) / m has the closed form
   // u(t) = U - U / (1 + k U t). The DEM holds the force constant over each step (explicit): an
-  // O(dt / tau) error, dt ~ 5 ns against tau = 1 / (k U), about 15 us here: far inside the 1 %.
+  // O(dt / tau) error, dt ~ 5 ns against tau = 1 / (k U), about 10 us here: far inside the 1 %.
   const double alpha = 0.08, U = 600, d = 180e-6, m = 4100 * units::pi * d * d * d / 6;
   const double k = alpha * 998.2 * units::pi * d * d / 4 / m;
   dem::solver_options o;
@@ -318,9 +318,10 @@ TEST_CASE("coupling: a grain in a spray accelerates as the droplets' momentum fl
 TEST_CASE("coupling: the focusing-tube ODE with the water as a spray follows the closed form of droplet impaction at zero loading") {
   // Zero loading: the water keeps U = 600 m/s, alpha = m_w / (rho_w U A_tube) = 0.08 along the
   // tube. du/dt = k (U - u)^2 gives u(t) = U - U / (1 + k U t) and x(t) = U t - ln(1 + k U t) / k;
-  // the ODE integrates du/dx = F / (m u) in x from u0 = 10 m/s. Compare at the x the closed form
-  // reaches from u0 (its time origin shifted accordingly). The ODE runs at 1e-10 relative
-  // tolerance, so 1e-6 is a fact of the method, not of today's output.
+  // the ODE integrates du/dx = F / (m u) in x from u0 = 10 m/s. At each of its profile points x
+  // the closed form's time is found by bisection (x(t) increases), with the time origin t0 where
+  // u = 10 m/s. The stepper holds each step to 1e-10 relative and 1e-8 m/s absolute (dense output
+  // of the same order) over about 150 steps: 1e-6 relative leaves a factor of 100 or more.
   models::tube_flow_inputs in;
   const double U = 600, A = units::pi * in.tube_diameter_m * in.tube_diameter_m / 4, alpha = 0.08;
   in.water_speed_m_s = U;
@@ -335,15 +336,13 @@ TEST_CASE("coupling: the focusing-tube ODE with the water as a spray follows the
   auto x_of = [&](double t) { return U * t - std::log(1 + k * U * t) / k; };
   const double t0 = (U / (U - 10) - 1) / (k * U);  // u(t0) = 10 m/s
   int checked = 0;
-  for (double t = t0 + 10e-6; x_of(t) - x_of(t0) < in.tube_length_m; t += 10e-6) {
-    const double x = x_of(t) - x_of(t0);
-    std::size_t i = 1;
-    while (i + 1 < r.x_m.size() && r.x_m[i] < x) ++i;
-    const double w = (x - r.x_m[i - 1]) / (r.x_m[i] - r.x_m[i - 1]);
-    const double u_ode = r.grain_speed_m_s[i - 1] + w * (r.grain_speed_m_s[i] - r.grain_speed_m_s[i - 1]);
-    // linear interpolation between profile points 0.38 mm apart: the curvature of u(x) bounds its
-    // error to about 1e-4 relative where the grain accelerates hardest; use 1e-3
-    CHECK(u_ode == doctest::Approx(u_of(t)).epsilon(1e-3));
+  for (std::size_t i = 1; i < r.x_m.size(); i += 20) {
+    double lo = t0, hi = t0 + 1e-3;  // 1 ms: far beyond the 76 mm tube at these speeds
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (x_of(mid) - x_of(t0) < r.x_m[i] ? lo : hi) = mid;
+    }
+    CHECK(r.grain_speed_m_s[i] == doctest::Approx(u_of(0.5 * (lo + hi))).epsilon(1e-6));
     ++checked;
   }
   CHECK(checked >= 5);
