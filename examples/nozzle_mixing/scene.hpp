@@ -28,6 +28,8 @@ struct nozzle_case {
   double abrasive_kg_min = 0.18, water_kg_min = 0, feed_speed_m_s = 10;
   double end_us = 0, flow_stress_GPa = 6.0;
   double jet_spreading_deg = 2.0;    ///< half-angle of the prescribed free jet (coupling::nozzle_jet_params)
+  bool surface_drag = false;             ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
+  std::string jet_profile = "top-hat";   ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat", sessions 1-7)
   std::string tube_water = "spray";  ///< the prescribed water in the focusing tube: "filled" (the bore), "jet" (the jet's radius) or "spray" (the bore at the jet's mass flow)
   int segments = 48, frames = 20;
   std::uint64_t seed = 1;
@@ -161,9 +163,18 @@ inline coupling::nozzle_jet_params jet_field(const nozzle_case& c, const geometr
   coupling::nozzle_jet_params jp = coupling::nozzle_jet_params_for(nz, j.speed_m_s, ode.x_m, ode.water_speed_m_s);
   jp.water_mass_flow_kg_s = j.water_kg_s;
   jp.spreading_half_angle_rad = c.jet_spreading_deg * units::pi / 180;
+  jp.jet_profile = c.jet_profile == "gaussian" ? coupling::nozzle_jet_params::jet_profile_model::gaussian
+                                               : coupling::nozzle_jet_params::jet_profile_model::top_hat;
   using twm = coupling::nozzle_jet_params::tube_water_model;
   jp.tube_water = c.tube_water == "jet" ? twm::jet : c.tube_water == "spray" ? twm::spray : twm::filled;
   return jp;
+}
+
+/// The one-way drag's options (--surface-drag).
+inline coupling::prescribed_drag_options drag_options(const nozzle_case& c) {
+  coupling::prescribed_drag_options o;
+  o.surface_drag = c.surface_drag;
+  return o;
 }
 
 /// Mean diameter of the exited grains of a class, and the mean exit speed by diameter band: the
@@ -344,7 +355,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
 
   io::json_object s;
   s.set("fidelity", c.fidelity);
-  s.set("jet_spreading_deg", c.jet_spreading_deg).set("tube_water", c.tube_water);
+  s.set("jet_spreading_deg", c.jet_spreading_deg).set("tube_water", c.tube_water).set("surface_drag", c.surface_drag).set("jet_profile", c.jet_profile);
   s.set("water_inlet_speed_m_s", j.speed_m_s);
   s.set("water_mass_flow_kg_min", units::to_kg_per_min(j.water_kg_s));
   s.set("abrasive_mass_flow_kg_min", c.abrasive_kg_min);
@@ -386,7 +397,11 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     const dem::injector_options io = garnet_feed(c, nz);
 
     wear::WearMap<wear::Finnie1960> wear(walls, wear::Finnie1960(units::GPa(c.flow_stress_GPa)));
-    auto in_water = [&field](const vec3& x) { return field.sample(x).water; };
+    // class a: the water pushed the grain before a wall did: its centre entered the water, or with
+    // --surface-drag on its surface touched it
+    auto in_water = [&field, surface = c.surface_drag](const vec3& x, real radius_m) {
+      return surface ? field.distance_to_water_m(x) < radius_m : field.sample(x).water;
+    };
     coupling::nozzle_tracker_params tp;
     tp.z_top_m = 0;
     tp.z_exit_m = nz.z_exit_m;
@@ -395,7 +410,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     same_impact_rule(tp, io);
 
     Simulation sim(none{}, std::move(dem), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)),
-                   coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(field, {}),
+                   coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(field, {}, drag_options(c)),
                    coupling::NozzleTracker<decltype(wear), decltype(in_water)>(wear, in_water, tp));
     auto& tracker = sim.coupling<2>();
     {

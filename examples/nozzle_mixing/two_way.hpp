@@ -39,12 +39,14 @@ struct water_source {
 /// is at least half inside the water), or a water particle is in contact reach of a grain centred
 /// at x (within contact_reach_m: the largest grain radius plus the penalty's dx/2; a resolved grain
 /// pushes the water out of its own volume, so the Shepard sum at its centre stays small however
-/// deep in the jet it is), or the prescribed field says water.
+/// deep in the jet it is), or the prescribed field's water holds the grain's centre (its surface
+/// with --surface-drag on: the same rule as the one-way rung's).
 struct in_water_test {
   const water_source* src;
   real contact_reach_m = 0;
-  bool operator()(const vec3& x) const {
-    if (!src->water) return src->field->sample(x).water;
+  bool surface = false;  ///< prescribed field: the grain's surface touches the water (--surface-drag on), else its centre is in it
+  bool operator()(const vec3& x, real radius_m) const {
+    if (!src->water) return surface ? src->field->distance_to_water_m(x) < radius_m : src->field->sample(x).water;
     const Water& w = *src->water;
     const auto m = w.masses();
     const auto rho = w.densities();
@@ -230,10 +232,10 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // the response to the first water, 5 us after the contact: the one-way rung's drag ODE at the
   // jet speed (Schiller-Naumann, C_d = 0.44, 180 um garnet) takes a grain at rest to 343 m/s in
   // 5 us; a grain bounced off a coherent jet's surface gains a few m/s (docs/coupling.md)
-  Marker mark0(in_water_test{&ws, contact_reach}, {z_in, j.speed_m_s, nz.z_tube_start_m, response_time_s});
+  Marker mark0(in_water_test{&ws, contact_reach, c.surface_drag}, {z_in, j.speed_m_s, nz.z_tube_start_m, response_time_s});
   mark0.begin_stage(stage_spinup, 0, false);
-  Simulation simA(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)), OneWay(field, {}),
-                  Tracker(wear, in_water_test{&ws, contact_reach}, tp), std::move(mark0));
+  Simulation simA(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)), OneWay(field, {}, drag_options(c)),
+                  Tracker(wear, in_water_test{&ws, contact_reach, c.surface_drag}, tp), std::move(mark0));
   simA.set_max_dt(dt_cap);
   simA.run(t_a, [&](auto& sm) { grains_out(sm); prog.update(t_off + sm.time_s(), steps_total + sm.steps(), 0, "A one-way, grains " + std::to_string(sm.dem().size())); }, frame_dt);
   steps_total += simA.steps();
@@ -358,9 +360,10 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
       }
       const auto& g = sm.dem().grains();
       const auto xg = g.template span<field::position<3>>();
+      const auto rg = g.template span<field::radius>();
       const auto& iw = sm.template coupling<2>().in_water();
       long long in_w = 0;
-      for (const auto& q : xg) in_w += iw(q) ? 1 : 0;
+      for (std::size_t q = 0; q < xg.size(); ++q) in_w += iw(xg[q], rg[q]) ? 1 : 0;
       const double rho0 = w.eos().reference_density();
       series.row({units::to_us(sm.time_s()), ec ? es / static_cast<double>(ec) : NAN, static_cast<double>(ec), static_cast<double>(w.fluid_count()),
                   w.removed_mass_kg(), static_cast<double>(in_w), rmin / rho0, rmax / rho0});
@@ -420,7 +423,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   auto gC = std::move(simB.dem());
   gC.set_max_substeps(1);
   simB.template coupling<2>().begin_stage(stage_tail, 0, false);
-  Simulation simC(none{}, std::move(gC), none{}, OneWay(field, {}), std::move(simB.template coupling<3>()), std::move(simB.template coupling<2>()));
+  Simulation simC(none{}, std::move(gC), none{}, OneWay(field, {}, drag_options(c)), std::move(simB.template coupling<3>()), std::move(simB.template coupling<2>()));
   simC.set_max_dt(dt_cap);
   simC.run(t_c, [&](auto& sm) { grains_out(sm); prog.update(t_off + sm.time_s(), steps_total + sm.steps(), 0, "C one-way tail, grains " + std::to_string(sm.dem().size())); }, frame_dt);
   steps_total += simC.steps();

@@ -6,12 +6,14 @@
 //   before touching a wall; class "b": it touched a wall first; as in Du et al.), removes grains
 //   that leave through the tube exit (recording their speed and class) or through another opening,
 //   and accumulates the mean grain speed in axial bins. The "water" test is a callable
-//   `bool in_water(const vec3&)` so the same tracker serves the prescribed jet (rung ii) and the
-//   SPH water (rung iii).
+//   `bool in_water(const vec3& centre)` or `bool in_water(const vec3& centre, real radius_m)` (a
+//   grain whose surface touches the water is in it) so the same tracker serves the prescribed jet
+//   (rung ii) and the SPH water (rung iii).
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -21,6 +23,15 @@
 #include "../io/checkpoint.hpp"
 
 namespace awj::coupling {
+
+namespace detail {
+/// A water test called with the grain's centre and radius if it takes both, else its centre.
+template <class InWater>
+bool grain_in_water(const InWater& f, const vec3& x, real radius_m) {
+  if constexpr (std::is_invocable_r_v<bool, const InWater&, const vec3&, real>) return f(x, radius_m);
+  else return f(x);
+}
+}  // namespace detail
 
 template <class Injector>
 class GrainSource {
@@ -84,7 +95,7 @@ struct logged_impact {
   bool same_impact;  ///< the same impact as the grain's previous one, on another face (nozzle_tracker_params::same_impact_s)
 };
 
-/// InWater: callable bool(const vec3&); WearMap: a wear::WearMap<Law>.
+/// InWater: callable bool(const vec3& centre) or bool(const vec3& centre, real radius_m); WearMap: a wear::WearMap<Law>.
 template <class WearMap, class InWater>
 class NozzleTracker {
  public:
@@ -130,13 +141,14 @@ class NozzleTracker {
     const auto v = g.template span<awj::field::velocity<3>>();
     const auto m = g.template span<awj::field::mass>();
     const auto id = g.template span<awj::field::id>();
+    const auto rad = g.template span<awj::field::radius>();
     const std::size_t n = x.size();
     remove_.assign(n, 0);
     bool any = false;
     const bool sample = (++steps_ % p_.sample_every) == 0;
     for (std::size_t i = 0; i < n; ++i) {
       auto& c = cls(id[i]);
-      if (c == grain_class::unknown && in_water_(x[i])) c = grain_class::a_jet_first;
+      if (c == grain_class::unknown && detail::grain_in_water(in_water_, x[i], rad[i])) c = grain_class::a_jet_first;
       const real z = x[i].z();
       if (z > p_.z_exit_m) {
         exits_.push_back({sim.time_s(), id[i], v[i].norm(), v[i].z(), m[i], c});
@@ -325,10 +337,11 @@ class FirstWaterMarker {
     const auto x = g.template span<awj::field::position<3>>();
     const auto v = g.template span<awj::field::velocity<3>>();
     const auto id = g.template span<awj::field::id>();
+    const auto rad = g.template span<awj::field::radius>();
     const real t = sim.time_s() - t0_;
     for (std::size_t i = 0; i < x.size(); ++i) {
       auto& r = rec(id[i]);
-      if (r.stage == 0 && in_water_(x[i])) {
+      if (r.stage == 0 && detail::grain_in_water(in_water_, x[i], rad[i])) {
         r.stage = tag_;
         r.before_established = check_ && t * p_.water_speed_m_s < x[i].z() - p_.z_source_m;
         r.t_s = static_cast<float>(t);

@@ -351,3 +351,209 @@ TEST_CASE("coupling: the focusing-tube ODE with the water as a spray follows the
   in.water_as_spray = false;
   CHECK(models::accelerate_grains(in, coupling::SchillerNaumann{}).exit_grain_speed_m_s > r.exit_grain_speed_m_s + 10);
 }
+
+namespace {
+// A stream filling the half-space x < edge_m (along +z at 600 m/s), still air beyond: the plane
+// edge of the closed forms of coupling::surface_drag_N.
+struct half_space_stream {
+  double edge_m = 0;
+  coupling::flow_sample sample(const vec3& x) const noexcept {
+    coupling::flow_sample s;
+    if (x.x() < edge_m) s.velocity_m_s = vec3(0, 0, 600), s.density_kg_m3 = 998.2, s.viscosity_Pa_s = 1e-3, s.water = true;
+    return s;
+  }
+  bool straddles_boundary(const vec3& x, double r) const noexcept { return std::abs(x.x() - edge_m) < r; }
+};
+// The lateral force on a grain of radius R whose cap of depth delta (< R) lies in the stream, in
+// units of the drag law's force F: (1/4) sin^4 psi, cos psi = 1 - delta / R (docs/coupling.md).
+double cap_share(double delta_over_R) {
+  const double s2 = 1 - (1 - delta_over_R) * (1 - delta_over_R);
+  return s2 * s2 / 4;
+}
+}  // namespace
+
+TEST_CASE("coupling: the drag over a grain's wetted surface is the drag law's when it is wholly wet, half along and a quarter across the stream when half in, and the cap's sin^4 law") {
+  const double R = 90e-6;
+  const coupling::SchillerNaumann sn;
+  const vec3 F = sn.force_N({998.2, 1e-3, 1.0, 2 * R}, vec3(0, 0, 600));
+  // Wholly wet: every azimuth's arc is the whole front, whose closed-form integrals sum to the law
+  // exactly (the azimuths' cosines sum to zero): round-off only, 1e-12.
+  const vec3 whole = coupling::surface_drag_N(half_space_stream{1.0}, sn, vec3::Zero(), vec3::Zero(), R);
+  CHECK(whole.z() == doctest::Approx(F.z()).epsilon(1e-12));
+  CHECK(std::hypot(whole.x(), whole.y()) < 1e-12 * F.z());
+  // Half in (the edge through the centre): F / 2 along the stream (exact: each azimuth is wholly
+  // wet or dry) and F / 4 away from the water; the sideways share is the midpoint rule over 48
+  // azimuths of |cos phi|, whose error bound pi h^2 / 24 / 2 = 1.1e-3 (h = 2 pi / 48) sets 2e-3.
+  const vec3 half = coupling::surface_drag_N(half_space_stream{0.0}, sn, vec3::Zero(), vec3::Zero(), R);
+  CHECK(half.z() == doctest::Approx(F.z() / 2).epsilon(2e-3));
+  CHECK(half.x() == doctest::Approx(F.z() / 4).epsilon(2e-3));  // +x: away from the water
+  CHECK(std::abs(half.y()) < 1e-9 * F.z());
+  // A wet cap of depth delta: (F / 4) sin^4 psi sideways. The azimuths then cover only the cap's
+  // window, with square-root ends: 0.4 % measured at delta = R / 10 in a prototype of the same
+  // rule; 1 %.
+  for (const double d : {0.1, 0.2, 0.5}) {
+    const vec3 cap = coupling::surface_drag_N(half_space_stream{-(1 - d) * R}, sn, vec3::Zero(), vec3::Zero(), R);
+    CAPTURE(d);
+    CHECK(cap.x() == doctest::Approx(cap_share(d) * F.z()).epsilon(0.01));
+  }
+  // and a dry grain off the edge feels the air's drag only (the stream's would be 1000x larger)
+  const vec3 dry = coupling::surface_drag_N(half_space_stream{-1.5 * R}, sn, vec3::Zero(), vec3::Zero(), R);
+  CHECK(dry.norm() < 1e-9 * F.z());
+}
+
+TEST_CASE("coupling: a grain reaching a coherent jet's edge at 10 m/s is turned back at the depth the cap law predicts, and one half in it is pushed out") {
+  // One 180 um garnet grain, no walls, no gravity, against the plane edge of a 600 m/s stream at
+  // 10 m/s. The wetted cap's sideways force (F / 4) sin^4 psi(delta) depends on the depth delta
+  // only (F: the law's force at the slip, 600 m/s within 2 %), so the grain stops where its work
+  // equals the kinetic energy m v^2 / 2. Tolerances: the
+  // cap's quadrature (1 % for delta >= R / 10, more below where the force is 1e-3 F and does
+  // 1e-3 of the work), the slip's tilt by the radial speed (10 / 600) and its fall as the grain
+  // gains axial speed during contact (a few m/s): a few % on the force, a third of that on the
+  // depth (delta ~ F^(-1/3)): 5 % on the depth.
+  const double R = 90e-6, rho = 4100, m = rho * 4.0 / 3 * units::pi * R * R * R, v0 = 10;
+  const coupling::SchillerNaumann sn;
+  const double F = sn.force_N({998.2, 1e-3, 1.0, 2 * R}, vec3(0, 0, 600)).z();
+  // closed form: W(delta) = int_0^delta (F / 4) sin^4 psi(s) ds = m v0^2 / 2, by bisection
+  auto work = [&](double delta) {
+    double w = 0;
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) w += F * cap_share((k + 0.5) / n * delta / R) * delta / n;  // midpoint
+    return w;
+  };
+  double lo = 0, hi = R;
+  for (int k = 0; k < 60; ++k) (work(0.5 * (lo + hi)) < 0.5 * m * v0 * v0 ? lo : hi) = 0.5 * (lo + hi);
+  const double delta_star = 0.5 * (lo + hi);
+  CHECK(delta_star > 0.1 * R);  // the stop lies where the quadrature is good
+  CHECK(delta_star < 0.5 * R);
+
+  dem::solver_options o;
+  o.max_impact_speed_m_s = 600;
+  dem::Solver<Law> d(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+  d.add_grain(vec3(R + 1e-6, 0, 0), vec3(-v0, 0, 0), R, rho);  // 1 um short of the edge, moving in
+  coupling::prescribed_drag_options on;
+  on.surface_drag = true;
+  Simulation sim(none{}, std::move(d), none{}, coupling::PrescribedFlowDrag<half_space_stream, coupling::SchillerNaumann>(half_space_stream{0.0}, {}, on));
+  double x_min = 1;
+  sim.run(40e-6, [&](auto& s) { x_min = std::min(x_min, s.dem().grains().template span<field::position<3>>()[0].x()); }, 0.02e-6);
+  const vec3 v_end = sim.dem().grains().template span<field::velocity<3>>()[0];
+  CHECK((R - x_min) == doctest::Approx(delta_star).epsilon(0.05));
+  // Turned back, a little slower than it came: the slip is tilted by the grain's own radial speed
+  // (v0 / U = 1/60 rad) toward the water on the way in and away on the way out, against the cap's
+  // incidence of about sqrt(2 delta / R) ~ 0.6 rad, so the push is a few % stronger going in than
+  // coming out (a damping, never a gain: 0.8 v0 bounds it at twice that estimate).
+  CHECK(v_end.x() > 0.8 * v0);
+  CHECK(v_end.x() < v0);
+  CHECK(v_end.z() > 0);                                    // and pushed along a little
+  CHECK(v_end.z() < 0.05 * 600);
+
+  // The same with the default options (the drag law on the centre's sample): the grain goes in
+  // and is dragged along.
+  dem::Solver<Law> d2(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+  d2.add_grain(vec3(R + 1e-6, 0, 0), vec3(-v0, 0, 0), R, rho);
+  Simulation sim2(none{}, std::move(d2), none{}, coupling::PrescribedFlowDrag<half_space_stream, coupling::SchillerNaumann>(half_space_stream{0.0}, {}));
+  sim2.run(40e-6, [](auto&) {}, 1.0);
+  CHECK(sim2.dem().grains().template span<field::position<3>>()[0].x() < 0);
+  CHECK(sim2.dem().grains().template span<field::velocity<3>>()[0].z() > 100);
+
+  // The nozzle's coherent jet (0.33 mm across, no spreading): a grain centred on its surface (half
+  // in) is pushed out and along, as the SPH window's penalty contact pushed it (docs/validation.md,
+  // "Two-way window, session 5": out at 72 m/s, 250 m/s along, leaving the jet at 2.3 us). The test
+  // asserts the sign of the outcome, a fact of the force, not the SPH's numbers.
+  const geometry::Nozzle nz = geometry::make_nozzle(geometry::NozzleParams{});
+  coupling::nozzle_jet_params jp = coupling::nozzle_jet_params_for(nz, 600, {}, {});
+  jp.spreading_half_angle_rad = 0;
+  const coupling::NozzleJetField jet(jp);
+  const vec3 x0(jp.orifice_radius_m, 0, 0.5 * (jp.z_orifice_exit_m + jp.z_tube_start_m));
+  CHECK(jet.straddles_boundary(x0, R));
+  CHECK_FALSE(jet.straddles_boundary(vec3(0, 0, x0.z()), R));  // on the axis: wholly in (0.165 mm > R)
+  CHECK(jet.distance_to_water_m(vec3(jp.orifice_radius_m + 2 * R, 0, x0.z())) == doctest::Approx(2 * R).epsilon(1e-12));
+  dem::Solver<Law> d3(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
+  d3.add_grain(x0, vec3(-v0, 0, 0), R, rho);
+  Simulation sim3(none{}, std::move(d3), none{}, coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(jet, {}, on));
+  sim3.run(3e-6, [](auto&) {}, 1.0);
+  const vec3 v3 = sim3.dem().grains().template span<field::velocity<3>>()[0];
+  const vec3 x3 = sim3.dem().grains().template span<field::position<3>>()[0];
+  CHECK(v3.x() > v0);                           // out, faster than it came in
+  CHECK(x3.x() > jp.orifice_radius_m);           // its centre has left the jet
+  CHECK(v3.z() > 50);                            // and the jet pushed it along
+}
+
+namespace {
+// A spray along +z at 600 m/s whose volume fraction grows linearly across x: alpha = a0 (1 + g x).
+struct linear_spray {
+  double a0 = 0.05, g = 2000;  // 1/m: alpha changes by 36 % across a 180 um grain
+  coupling::flow_sample sample(const vec3& x) const noexcept {
+    coupling::flow_sample s;
+    s.velocity_m_s = vec3(0, 0, 600), s.density_kg_m3 = 998.2, s.viscosity_Pa_s = 1e-3, s.water = true;
+    s.spray_fraction = a0 * (1 + g * x.x());
+    return s;
+  }
+};
+}  // namespace
+
+TEST_CASE("coupling: in water that varies smoothly across a grain the surface drag pushes it toward the thinner water, as the whole-surface integral does") {
+  // DropletImpaction's magnitude is linear in alpha, so in a linear spray f(x + R n) = f0 + R n .
+  // grad f holds exactly and the first-order formula is the exact local-inclination integral. The
+  // reference: that integral by brute force, the law's magnitude sampled at 20 000 golden-spiral
+  // points of the surface (equal weights; its error falls as 1/N, 0.1 % at 256 points measured, so
+  // about 1e-5 here): 1e-3.
+  const double R = 90e-6;
+  const linear_spray f;
+  const coupling::SchillerNaumann sn;
+  const vec3 v(3, 0, 40);  // a grain moving, so the slip is not along z
+  const vec3 F = coupling::surface_drag_gradient_N(f, sn, vec3::Zero(), v, R);
+  const vec3 w = vec3(0, 0, 600) - v, wh = w.normalized();
+  vec3 ref = vec3::Zero();
+  const int N = 20000;
+  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+  for (int k = 0; k < N; ++k) {
+    const double zk = 1 - 2 * (k + 0.5) / N, rk = std::sqrt(1 - zk * zk), pk = golden * (k + 0.5);
+    const vec3 n(rk * std::cos(pk), rk * std::sin(pk), zk);
+    const double c = -n.dot(wh);
+    if (c <= 0) continue;
+    const coupling::flow_sample s = f.sample(R * n);
+    const double mag = coupling::DropletImpaction{}.force_N({998.2, 1e-3, s.spray_fraction, 2 * R}, w).norm();
+    ref += mag * (2 / std::numbers::pi) * c * c * (-n) * (4 * std::numbers::pi / N);
+  }
+  CHECK(F.x() == doctest::Approx(ref.x()).epsilon(1e-3));
+  CHECK(F.z() == doctest::Approx(ref.z()).epsilon(1e-3));
+  CHECK(F.x() < 0);  // toward the thinner spray (-x)
+  // the formula's sideways part, grad f = f0 g x-hat: F_x = f0 w_x - R f0 g ((4/5) w_x^2 + (4/15) (1 - w_x^2)),
+  // with w_x = w-hat . x-hat: about 4.8 % of f0 (4/15 R g) toward -x
+  const double f0 = coupling::DropletImpaction{}.force_N({998.2, 1e-3, 0.05, 2 * R}, w).norm(), wx = wh.x();
+  CHECK(F.x() == doctest::Approx(f0 * wx - R * f0 * 2000 * (0.8 * wx * wx + (4.0 / 15.0) * (1 - wx * wx))).epsilon(1e-9));
+  // a uniform spray gets the law exactly
+  const vec3 U = coupling::surface_drag_gradient_N(linear_spray{0.05, 0}, sn, vec3::Zero(), v, R);
+  const vec3 law = coupling::DropletImpaction{}.force_N({998.2, 1e-3, 0.05, 2 * R}, w);
+  CHECK((U - law).norm() < 1e-12 * law.norm());
+}
+
+TEST_CASE("coupling: the nozzle jet field's Gaussian spray carries the jet's mass flow at every height and keeps the top hat's spread") {
+  const geometry::Nozzle nz = geometry::make_nozzle(geometry::NozzleParams{});
+  coupling::nozzle_jet_params jp = coupling::nozzle_jet_params_for(nz, 600, {}, {});
+  jp.jet_profile = coupling::nozzle_jet_params::jet_profile_model::gaussian;
+  jp.water_mass_flow_kg_s = 0.036;
+  const coupling::NozzleJetField jet(jp);
+  for (const double z : {0.3 * jp.z_orifice_exit_m + 0.7 * jp.z_tube_start_m, 0.5 * (jp.z_orifice_exit_m + jp.z_tube_start_m)}) {
+    // mass flux rho_w U integral alpha 2 pi r dr out to the cut-off, by the midpoint rule on 4000
+    // rings (error ~1e-7); the cut-off at 1e-4 of the axis value leaves out exp(-ln 1e4) = 1e-4 of
+    // the Gaussian's flux: 1e-3. The axis value is below 1 at these heights (no cap).
+    const double rc = jet.chamber_water_radius_m(z);
+    double m = 0, r2 = 0, a = 0;
+    const int n = 4000;
+    for (int k = 0; k < n; ++k) {
+      const double r = (k + 0.5) / n * rc, dr = rc / n;
+      const coupling::flow_sample s = jet.sample(vec3(r, 0, z));
+      REQUIRE(s.water);
+      m += jp.water_density_kg_m3 * s.velocity_m_s.z() * s.spray_fraction * 2 * std::numbers::pi * r * dr;
+      r2 += s.spray_fraction * r * r * 2 * std::numbers::pi * r * dr, a += s.spray_fraction * 2 * std::numbers::pi * r * dr;
+    }
+    CAPTURE(z);
+    CHECK(jet.gaussian_axis_fraction(z) < 1);
+    CHECK(m == doctest::Approx(0.036).epsilon(1e-3));
+    // the same second moment as the top hat of radius r_j: <r^2> = r_j^2 / 2 (1e-3: the cut-off)
+    CHECK(r2 / a == doctest::Approx(jet.jet_radius_m(z) * jet.jet_radius_m(z) / 2).epsilon(1e-3));
+    CHECK_FALSE(jet.sample(vec3(1.01 * rc, 0, z)).water);
+    CHECK_FALSE(jet.straddles_boundary(vec3(rc, 0, z), 90e-6));  // no edge: the gradient rule's
+  }
+}
