@@ -27,6 +27,24 @@ option(AWJ_BUILD_SLOW_ONLY_TESTS "Compile the test files marked '// awj-test: sl
 # to compile there (177 s of the 607 s ASan build, session 7) for tests that run in under 1 s.
 option(AWJ_BUILD_DOCS_TEST "Build the docs area (tests/unit/docs)" ON)
 file(GLOB _awj_areas LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+# Compile order. Ninja 1.11 (Debian 12) starts the ready jobs in the order of build.ninja, which
+# follows the order of the targets and of their sources here, so a long file that comes last keeps
+# one of CI's two cores idle at the end of the build (test_threads.cpp did, in the ASan build).
+# The files below, the longest to compile (ASan build, ninja's .ninja_log), go first, longest first:
+# their areas come first in this order, and within an area these files come before the others.
+# Every other area and file keeps the alphabetical order. The order changes nothing but the build
+# schedule (each area is still one executable, its tests and their CTest names are the same).
+set(_awj_compile_first
+  reliability/test_restart.cpp fem/test_fem_scenes.cpp threads/test_threads.cpp
+  stability/test_stability_map.cpp sph/test_solver.cpp dem/test_solver.cpp)
+set(_awj_first_areas "")
+foreach(_f ${_awj_compile_first})
+  get_filename_component(_a ${_f} DIRECTORY)
+  list(APPEND _awj_first_areas ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_a})
+endforeach()
+list(REMOVE_DUPLICATES _awj_first_areas)
+list(REMOVE_ITEM _awj_areas ${_awj_first_areas})
+list(PREPEND _awj_areas ${_awj_first_areas})
 foreach(_dir ${_awj_areas})
   if(NOT IS_DIRECTORY ${_dir})
     continue()
@@ -47,6 +65,15 @@ foreach(_dir ${_awj_areas})
   if(NOT _srcs)
     continue()
   endif()
+  set(_awj_first_reversed ${_awj_compile_first})
+  list(REVERSE _awj_first_reversed)
+  foreach(_f ${_awj_first_reversed})
+    list(FIND _srcs ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_f} _i)
+    if(_i GREATER 0)
+      list(REMOVE_AT _srcs ${_i})
+      list(PREPEND _srcs ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_f})
+    endif()
+  endforeach()
   add_executable(test_${_area} ${_srcs})
   target_link_libraries(test_${_area} PRIVATE awj_doctest_main awj_project_options doctest::doctest)
   # Optional extra dependencies of an area (e.g. nanoflann for the neighbour tests).
