@@ -50,10 +50,10 @@ int main(int argc, char** argv) try {
   c.jet_spreading_deg = args.number("--jet-spreading-deg", 2.0, "DEM rungs: half-angle of the prescribed free jet (2: a water jet in air; 0: a coherent core, like the SPH jet)", 0.0, 20.0);
   c.tube_water = args.text("--tube-water", "spray", "DEM rungs: the prescribed water in the focusing tube fills the bore, only the jet's radius (still air around it), or the bore as a spray at the jet's mass flow",
                            {"filled", "jet", "spray"});
-  c.surface_drag = args.text("--surface-drag", "off",
+  c.surface_drag = args.text("--surface-drag", "on",
                              "DEM rungs: on: the drag spread over each grain's surface, so the water's variation across a grain pushes it sideways (a top-hat jet's edge turns grains back); off: the drag law on the grain's centre (sessions 1-7)",
                              {"on", "off"}) == "on";
-  c.jet_profile = args.text("--jet-profile", "top-hat",
+  c.jet_profile = args.text("--jet-profile", "gaussian",
                             "DEM rungs: the chamber's jet is a Gaussian spray of the spreading angle carrying the jet's mass flow, or solid water out to its spreading radius (top-hat, sessions 1-7)",
                             {"gaussian", "top-hat"});
     c.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, "random seed of the injector", 0, 1LL << 62));

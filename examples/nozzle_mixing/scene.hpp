@@ -28,8 +28,8 @@ struct nozzle_case {
   double abrasive_kg_min = 0.18, water_kg_min = 0, feed_speed_m_s = 10;
   double end_us = 0, flow_stress_GPa = 6.0;
   double jet_spreading_deg = 2.0;    ///< half-angle of the prescribed free jet (coupling::nozzle_jet_params)
-  bool surface_drag = false;             ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
-  std::string jet_profile = "top-hat";   ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat", sessions 1-7)
+  bool surface_drag = true;             ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
+  std::string jet_profile = "gaussian";  ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat", sessions 1-7)
   std::string tube_water = "spray";  ///< the prescribed water in the focusing tube: "filled" (the bore), "jet" (the jet's radius) or "spray" (the bore at the jet's mass flow)
   int segments = 48, frames = 20;
   std::uint64_t seed = 1;
