@@ -15,6 +15,24 @@ foreach(_dir ${_awj_exdirs})
   endif()
 endforeach()
 
+# A checkpoint/restart smoke test (restart_smoke.cmake): <target> run whole and stopped at step
+# <stop> then restarted from its checkpoint write the same files (FILES, comma-separated; the
+# script's default list without it) into smoke/<dir>; EVERY: steps between checkpoints.
+function(awj_restart_smoke name target dir stop)
+  cmake_parse_arguments(PARSE_ARGV 4 R "" "EVERY;FILES;ARGS" "")
+  set(_extra "")
+  if(R_EVERY)
+    list(APPEND _extra -DEVERY=${R_EVERY})
+  endif()
+  if(R_FILES)
+    list(APPEND _extra -DFILES=${R_FILES})
+  endif()
+  add_test(NAME "${name}"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${target}> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${dir} -DSTOP=${stop}
+                   ${_extra} "-DARGS=${R_ARGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
+  set_tests_properties("${name}" PROPERTIES LABELS example TIMEOUT 300)
+endfunction()
+
 # Smoke tests: the main examples run with their quick settings and write their summaries.
 if(AWJ_BUILD_TESTS)
   if(TARGET nozzle_mixing)
@@ -34,33 +52,21 @@ if(AWJ_BUILD_TESTS)
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
     # them writes the same outputs (issue 11; docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts and wear happen in both halves.
-    add_test(NAME "example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:nozzle_mixing> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/nozzle_restart
-                     -DSTOP=13333 "-DARGS=--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
-    set_tests_properties("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
-                         PROPERTIES LABELS example TIMEOUT 300)
+    awj_restart_smoke("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
+                      nozzle_mixing nozzle_restart 13333 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")
   endif()
   # The same for the FEM examples, on coarse meshes (a fraction of a second each): taylor_bar
   # stopped at step 250 of 390 (summary.json); grain_impact at 600 m/s, normal and at 30 degrees,
   # stopped at step 900 of about 1270, inside the second case, after element erosion began in
   # the first (impacts.csv with the first case's row carried in the checkpoint, both craters).
   if(TARGET taylor_bar)
-    add_test(NAME "example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:taylor_bar> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/taylor_restart
-                     -DSTOP=250 -DEVERY=100 -DFILES=summary.json "-DARGS=--quiet --n-r 3 --n-o 2 --nz 20"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
-    set_tests_properties("example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
-                         PROPERTIES LABELS example TIMEOUT 300)
+    awj_restart_smoke("example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
+                      taylor_bar taylor_restart 250 EVERY 100 FILES summary.json ARGS "--quiet --n-r 3 --n-o 2 --nz 20")
   endif()
   if(TARGET grain_impact)
-    add_test(NAME "example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:grain_impact> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/grain_impact_restart
-                     -DSTOP=900 -DEVERY=300 -DFILES=impacts.csv,crater_600_0.vtp,crater_600_30.vtp
-                     "-DARGS=--n 10 --nz 5 --hourglass-limit 1 --speeds 600 --angles-deg 0,30 --no-plots"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.cmake)
-    set_tests_properties("example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
-                         PROPERTIES LABELS example TIMEOUT 300)
+    awj_restart_smoke("example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
+                      grain_impact grain_impact_restart 900 EVERY 300 FILES impacts.csv,crater_600_0.vtp,crater_600_30.vtp
+                      ARGS "--n 10 --nz 5 --hourglass-limit 1 --speeds 600 --angles-deg 0,30 --no-plots")
   endif()
   add_test(NAME "example: jet_speed rejects a negative pressure by name" COMMAND jet_speed --pressure-MPa -5)
   set_tests_properties("example: jet_speed rejects a negative pressure by name"

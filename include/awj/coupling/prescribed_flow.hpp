@@ -4,11 +4,16 @@
 // A FlowField gives the fluid state at a point: `flow_sample sample(const vec3& x_m) const`.
 // PrescribedFlowDrag<Field, Drag> is a Simulation coupling: before each step it sets every grain's
 // external force to the drag law's force for the local slip (and adds nothing to any water: the
-// field is prescribed, so momentum is not exchanged; rung (iii) does that).
+// field is prescribed, so momentum is not exchanged; rung (iii) does that). By default the slip is
+// the centre's; with prescribed_drag_options::surface_drag the force is spread over the grain's
+// surface (surface_drag_N at an edge of the water, surface_drag_gradient_N elsewhere), so water
+// that changes across the grain pushes it sideways.
 //
 // NozzleJetField is the field of the AWJ cutting head (Du et al.'s nozzle; axis z, orifice at
 // z = 0, flow toward +z): a free water jet from the orifice exit, of radius
-// r_j(z) = r_orifice + (z - z_orifice_exit) tan(beta), at the jet speed, in still air. In the
+// r_j(z) = r_orifice + (z - z_orifice_exit) tan(beta), at the jet speed, in still air: solid water
+// out to r_j (jet_profile top_hat, the default here) or a Gaussian spray of the same spread
+// carrying the jet's mass flow (gaussian; examples/nozzle_mixing takes it). In the
 // focusing tube the water moves at the water speed of the reduced model's profile v(z)
 // (models::accelerate_grains), so that grains in the tube see the same water speed as the
 // one-dimensional ODE and the rungs can be compared. Where the water is in the tube is a choice
@@ -293,8 +298,9 @@ struct surface_drag_quadrature {
 /// to its share of the front. The grain's spin is ignored, as in the drag laws.
 /// Integration: along azimuths phi about the slip, the wetted polar arcs are found by a scan and
 /// bisection of the field's `water` flag, and (n . w-hat)^2 (-n) sin(theta) is integrated over each
-/// arc in closed form; the azimuths are the midpoint rule (exact for a wholly wet grain, 0.4 % for
-/// a cap of depth R / 20 and better above, docs/coupling.md). About 700 field samples.
+/// arc in closed form; the azimuths are the midpoint rule (exact for a wholly wet grain; for a cap
+/// of depth R / 20 to R / 2, within 0.4 % in a prototype of the rule, 5 % at R / 50, where the
+/// force is 1e-4 of the law's; docs/coupling.md). About 700 field samples.
 template <class Field, class Drag>
 vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const vec3& v_m_s, real radius_m) noexcept {
   using Q = surface_drag_quadrature;
