@@ -310,8 +310,8 @@ vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const
   flow_sample wet = centre, dry = centre;
   bool have_dry = !centre.water;
   if (!centre.water) {
-    // a wet point on the surface: a golden-spiral set of Q::search points (one per 0.1 sr: it
-    // finds a wet cap deeper than about R / 30)
+    // a wet point on the surface: a golden-spiral set of Q::search points (one per 0.1 sr: a wet
+    // cap much smaller than that can go unseen; its force is below 1e-3 of the law's)
     bool found = false;
     for (int k = 0; k < Q::search && !found; ++k) {
       const real zk = 1 - 2 * (k + 0.5) / Q::search, rk = std::sqrt(1 - zk * zk), pk = golden_angle * (k + 0.5);
