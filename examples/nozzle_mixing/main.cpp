@@ -56,7 +56,7 @@ int main(int argc, char** argv) try {
   c.jet_profile = args.text("--jet-profile", "gaussian",
                             "DEM rungs: the chamber's jet is a Gaussian spray of the spreading angle carrying the jet's mass flow, or solid water out to its spreading radius (top-hat, sessions 1-7)",
                             {"gaussian", "top-hat"});
-    c.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, "random seed of the injector", 0, 1LL << 62));
+  c.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, "random seed of the injector", 0, 1LL << 62));
   c.frames = static_cast<int>(args.integer("--frames", 20, "VTK frames over the run (0: none)", 0, 10000));
   c.inject_at = args.text("--inject-at", "auto",
                           "where grains enter: the side inlet's outer opening, or 1 mm before the chamber (auto: outer for one-way, junction for two-way)",

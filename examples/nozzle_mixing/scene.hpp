@@ -28,7 +28,7 @@ struct nozzle_case {
   double abrasive_kg_min = 0.18, water_kg_min = 0, feed_speed_m_s = 10;
   double end_us = 0, flow_stress_GPa = 6.0;
   double jet_spreading_deg = 2.0;    ///< half-angle of the prescribed free jet (coupling::nozzle_jet_params)
-  bool surface_drag = true;             ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
+  bool surface_drag = true;          ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
   std::string jet_profile = "gaussian";  ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat", sessions 1-7)
   std::string tube_water = "spray";  ///< the prescribed water in the focusing tube: "filled" (the bore), "jet" (the jet's radius) or "spray" (the bore at the jet's mass flow)
   int segments = 48, frames = 20;
@@ -177,11 +177,11 @@ inline coupling::prescribed_drag_options drag_options(const nozzle_case& c) {
   return o;
 }
 
+/// Diameter (um) of a garnet grain of mass m_kg (the feed's 4100 kg/m3).
+inline double garnet_diameter_um(double m_kg) { return 1e6 * std::cbrt(6 * m_kg / (units::pi * 4100)); }
 /// Mean diameter of the exited grains of a class, and the mean exit speed by diameter band: the
 /// exit slip of a grain grows with its diameter (docs/validation.md, nozzle section), so a class
 /// difference can be a size difference.
-/// Diameter (um) of a garnet grain of mass m_kg (the feed's 4100 kg/m3).
-inline double garnet_diameter_um(double m_kg) { return 1e6 * std::cbrt(6 * m_kg / (units::pi * 4100)); }
 template <class Exits>
 inline void size_breakdown(io::json_object& s, const Exits& exits) {
   double da = 0, db = 0;

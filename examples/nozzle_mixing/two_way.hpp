@@ -111,7 +111,9 @@ struct tube_beyond_window {
       if (!(x[i].z() > z_from_m)) continue;
       const coupling::flow_sample s = field->sample(x[i]);
       if (!s.water) continue;
-      f[i] += drag.force_N(coupling::drag_state{s.density_kg_m3, s.viscosity_Pa_s, s.fluid_fraction, 2 * rad[i]}, s.velocity_m_s - v[i]);
+      // the tail's law: DropletImpaction in a spray, the drag law in a continuum (the tube has no
+      // edge, so the surface drag would give the same)
+      f[i] += coupling::sample_drag_N(drag, s, 2 * rad[i], s.velocity_m_s - v[i]);
     }
   }
 };

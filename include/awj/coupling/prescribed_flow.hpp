@@ -263,14 +263,14 @@ struct UniformFlow {
   flow_sample sample(const vec3&) const noexcept { return {velocity_m_s, density_kg_m3, viscosity_Pa_s, 1.0, true, 0}; }
 };
 
-namespace detail {
-/// The drag law's force on a whole grain of diameter d in the state s (a spray: DropletImpaction).
+/// The force on a whole grain of diameter d in the fluid state s at slip `slip`: DropletImpaction
+/// where s is a spray (spray_fraction > 0), else the drag law. What PrescribedFlowDrag applies at a
+/// grain's centre, and the magnitude the surface rules below spread over its surface.
 template <class Drag>
-vec3 law_force_N(const Drag& drag, const flow_sample& s, real d, const vec3& slip) noexcept {
+vec3 sample_drag_N(const Drag& drag, const flow_sample& s, real d, const vec3& slip) noexcept {
   if (s.spray_fraction > 0) return DropletImpaction{}.force_N(drag_state{s.density_kg_m3, s.viscosity_Pa_s, s.spray_fraction, d}, slip);
   return drag.force_N(drag_state{s.density_kg_m3, s.viscosity_Pa_s, s.fluid_fraction, d}, slip);
 }
-}  // namespace detail
 
 /// Quadrature of surface_drag_N: azimuths about the slip, polar scan points per azimuth, and
 /// bisections of each wet/dry transition (the edge is then placed to (pi/2) / 6 / 2^8 = 1e-3 rad).
@@ -298,9 +298,9 @@ struct surface_drag_quadrature {
 /// to its share of the front. The grain's spin is ignored, as in the drag laws.
 /// Integration: along azimuths phi about the slip, the wetted polar arcs are found by a scan and
 /// bisection of the field's `water` flag, and (n . w-hat)^2 (-n) sin(theta) is integrated over each
-/// arc in closed form; the azimuths are the midpoint rule (exact for a wholly wet grain; for a cap
-/// of depth R / 20 to R / 2, within 0.4 % in a prototype of the rule, 5 % at R / 50, where the
-/// force is 1e-4 of the law's; docs/coupling.md). About 700 field samples.
+/// arc in closed form; the azimuths are the midpoint rule (exact for a wholly wet grain; for a wet
+/// cap of half-angle psi within about 5 h^2 / (24 psi^2), h = 2 pi / 48: 1.8 % at a depth of R / 10;
+/// docs/coupling.md). About 800 field samples for one edge (48 x (7 + 8 + 1)), plus up to 128 when the centre is dry.
 template <class Field, class Drag>
 vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const vec3& v_m_s, real radius_m) noexcept {
   using Q = surface_drag_quadrature;
@@ -318,11 +318,11 @@ vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const
       const flow_sample s = field.sample(x_m + a * vec3(rk * std::cos(pk), rk * std::sin(pk), zk));
       if (s.water) wet = s, found = true;
     }
-    if (!found) return detail::law_force_N(drag, centre, d, centre.velocity_m_s - v_m_s);
+    if (!found) return sample_drag_N(drag, centre, d, centre.velocity_m_s - v_m_s);
   }
   const vec3 w = wet.velocity_m_s - v_m_s;
   const real wn = w.norm();
-  if (!(wn > 0)) return detail::law_force_N(drag, centre, d, centre.velocity_m_s - v_m_s);
+  if (!(wn > 0)) return sample_drag_N(drag, centre, d, centre.velocity_m_s - v_m_s);
   const vec3 e3 = w / wn;
   const vec3 e1 = (std::abs(e3.x()) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)).cross(e3).normalized();
   const vec3 e2 = e3.cross(e1);
@@ -342,7 +342,7 @@ vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const
       if (!s.water) return;  // a dry sliver between two scan points: the arc is not wet after all
       const real ax = axial(t1) - axial(t0), lat = lateral(t1) - lateral(t0);
       wet_share += dphi_w * ax;
-      F += detail::law_force_N(drag, s, d, s.velocity_m_s - v_m_s).norm() * dphi_w * (ax * e3 - lat * radial);
+      F += sample_drag_N(drag, s, d, s.velocity_m_s - v_m_s).norm() * dphi_w * (ax * e3 - lat * radial);
     };
     real t_prev = 0, arc_start = 0;
     const flow_sample s0 = field.sample(point(0));
@@ -367,7 +367,7 @@ vec3 surface_drag_N(const Field& field, const Drag& drag, const vec3& x_m, const
     }
     if (prev) add_arc(arc_start, half_pi);
   }
-  if (have_dry) F += (1 - std::clamp<real>(wet_share, 0, 1)) * detail::law_force_N(drag, dry, d, dry.velocity_m_s - v_m_s);
+  if (have_dry) F += (1 - std::clamp<real>(wet_share, 0, 1)) * sample_drag_N(drag, dry, d, dry.velocity_m_s - v_m_s);
   return F;
 }
 
@@ -385,7 +385,7 @@ template <class Field, class Drag>
 vec3 surface_drag_gradient_N(const Field& field, const Drag& drag, const vec3& x_m, const vec3& v_m_s, real radius_m) noexcept {
   const real d = 2 * radius_m, h = radius_m / 2;
   const flow_sample c = field.sample(x_m);
-  const vec3 F0 = detail::law_force_N(drag, c, d, c.velocity_m_s - v_m_s);
+  const vec3 F0 = sample_drag_N(drag, c, d, c.velocity_m_s - v_m_s);
   const vec3 w = c.velocity_m_s - v_m_s;
   const real wn = w.norm(), f0 = F0.norm();
   if (!(wn > 0) || !c.water) return F0;
@@ -393,7 +393,7 @@ vec3 surface_drag_gradient_N(const Field& field, const Drag& drag, const vec3& x
   for (int k = 0; k < 3; ++k) {
     const vec3 e = vec3::Unit(k) * h;
     const flow_sample sp = field.sample(x_m + e), sm = field.sample(x_m - e);
-    grad[k] = (detail::law_force_N(drag, sp, d, sp.velocity_m_s - v_m_s).norm() - detail::law_force_N(drag, sm, d, sm.velocity_m_s - v_m_s).norm()) / (2 * h);
+    grad[k] = (sample_drag_N(drag, sp, d, sp.velocity_m_s - v_m_s).norm() - sample_drag_N(drag, sm, d, sm.velocity_m_s - v_m_s).norm()) / (2 * h);
   }
   const vec3 wh = w / wn;
   const real g_par = wh.dot(grad);
@@ -448,7 +448,7 @@ class PrescribedFlowDrag {
         continue;
       }
       const flow_sample s = field_.sample(x[i]);
-      f[i] = detail::law_force_N(drag_, s, 2 * rad[i], s.velocity_m_s - v[i]);
+      f[i] = sample_drag_N(drag_, s, 2 * rad[i], s.velocity_m_s - v[i]);
     }
   }
   const Field& field() const noexcept { return field_; }

@@ -389,12 +389,17 @@ TEST_CASE("coupling: the drag over a grain's wetted surface is the drag law's wh
   CHECK(half.x() == doctest::Approx(F.z() / 4).epsilon(2e-3));  // +x: away from the water
   CHECK(std::abs(half.y()) < 1e-9 * F.z());
   // A wet cap of depth delta: (F / 4) sin^4 psi sideways. The azimuths then cover only the cap's
-  // window, with square-root ends: 0.4 % measured at delta = R / 10 in a prototype of the same
-  // rule; 1 %.
+  // window, about 2 psi wide, where the force per azimuth g(phi) falls to zero at the ends roughly as
+  // (1 - (phi / psi)^2)^(5/2); the midpoint rule's bound h^2 / 24 max|g''| against the mean of g is
+  // then about 5 h^2 / (24 psi^2) (h = 2 pi / 48): 1.8 % at delta = R / 10, 0.9 % at R / 5, 0.3 % at
+  // R / 2 (the bisected arc ends, to 1e-3 rad, add far less). The tolerance is that bound, and
+  // 2e-3 at least.
+  const double h = 2 * std::numbers::pi / coupling::surface_drag_quadrature::azimuths;
   for (const double d : {0.1, 0.2, 0.5}) {
     const vec3 cap = coupling::surface_drag_N(half_space_stream{-(1 - d) * R}, sn, vec3::Zero(), vec3::Zero(), R);
+    const double psi = std::acos(1 - d);
     CAPTURE(d);
-    CHECK(cap.x() == doctest::Approx(cap_share(d) * F.z()).epsilon(0.01));
+    CHECK(cap.x() == doctest::Approx(cap_share(d) * F.z()).epsilon(std::max(2e-3, 5 * h * h / (24 * psi * psi))));
   }
   // and a dry grain off the edge feels the air's drag only (the stream's would be 1000x larger)
   const vec3 dry = coupling::surface_drag_N(half_space_stream{-1.5 * R}, sn, vec3::Zero(), vec3::Zero(), R);
@@ -443,7 +448,9 @@ TEST_CASE("coupling: a grain reaching a coherent jet's edge at 10 m/s is turned 
   // coming out (a damping, never a gain: 0.8 v0 bounds it at twice that estimate).
   CHECK(v_end.x() > 0.8 * v0);
   CHECK(v_end.x() < v0);
-  CHECK(v_end.z() > 0);                                    // and pushed along a little
+  // and pushed along a little: at most the cap's largest axial force, (8 / (3 pi)) F int_0^psi*
+  // sin^4 (0.02 F at delta*), over the contact, about 4 delta* / v0 = 8 us: under 30 m/s
+  CHECK(v_end.z() > 0);
   CHECK(v_end.z() < 0.05 * 600);
 
   // The same with the default options (the drag law on the centre's sample): the grain goes in
@@ -494,27 +501,32 @@ struct linear_spray {
 TEST_CASE("coupling: in water that varies smoothly across a grain the surface drag pushes it toward the thinner water, as the whole-surface integral does") {
   // DropletImpaction's magnitude is linear in alpha, so in a linear spray f(x + R n) = f0 + R n .
   // grad f holds exactly and the first-order formula is the exact local-inclination integral. The
-  // reference: that integral by brute force, the law's magnitude sampled at 20 000 golden-spiral
-  // points of the surface (equal weights; its error falls as 1/N, 0.1 % at 256 points measured, so
-  // about 1e-5 here): 1e-3.
+  // reference: that integral by brute force, the law's magnitude sampled at N golden-spiral points
+  // of the surface with equal weights. Its error falls as N grows; the test checks that N = 10 000
+  // and N = 20 000 agree to 1e-4, so the 20 000-point reference is good to about that, and the
+  // formula is held to 1e-3.
   const double R = 90e-6;
   const linear_spray f;
   const coupling::SchillerNaumann sn;
   const vec3 v(3, 0, 40);  // a grain moving, so the slip is not along z
   const vec3 F = coupling::surface_drag_gradient_N(f, sn, vec3::Zero(), v, R);
   const vec3 w = vec3(0, 0, 600) - v, wh = w.normalized();
-  vec3 ref = vec3::Zero();
-  const int N = 20000;
-  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
-  for (int k = 0; k < N; ++k) {
-    const double zk = 1 - 2 * (k + 0.5) / N, rk = std::sqrt(1 - zk * zk), pk = golden * (k + 0.5);
-    const vec3 n(rk * std::cos(pk), rk * std::sin(pk), zk);
-    const double c = -n.dot(wh);
-    if (c <= 0) continue;
-    const coupling::flow_sample s = f.sample(R * n);
-    const double mag = coupling::DropletImpaction{}.force_N({998.2, 1e-3, s.spray_fraction, 2 * R}, w).norm();
-    ref += mag * (2 / std::numbers::pi) * c * c * (-n) * (4 * std::numbers::pi / N);
-  }
+  auto brute_force = [&](int N) {
+    vec3 sum = vec3::Zero();
+    const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+    for (int k = 0; k < N; ++k) {
+      const double zk = 1 - 2 * (k + 0.5) / N, rk = std::sqrt(1 - zk * zk), pk = golden * (k + 0.5);
+      const vec3 n(rk * std::cos(pk), rk * std::sin(pk), zk);
+      const double c = -n.dot(wh);
+      if (c <= 0) continue;
+      const coupling::flow_sample s = f.sample(R * n);
+      const double mag = coupling::DropletImpaction{}.force_N({998.2, 1e-3, s.spray_fraction, 2 * R}, w).norm();
+      sum += mag * (2 / std::numbers::pi) * c * c * (-n) * (4 * std::numbers::pi / N);
+    }
+    return sum;
+  };
+  const vec3 ref = brute_force(20000);
+  REQUIRE((ref - brute_force(10000)).norm() < 1e-4 * ref.norm());
   CHECK(F.x() == doctest::Approx(ref.x()).epsilon(1e-3));
   CHECK(F.z() == doctest::Approx(ref.z()).epsilon(1e-3));
   CHECK(F.x() < 0);  // toward the thinner spray (-x)
