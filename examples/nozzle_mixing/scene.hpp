@@ -224,7 +224,10 @@ inline constexpr double wear_band_m = 0.5e-3;
 /// contact time of the largest grain on carbide at the feed's 10 m/s (0.3 us; faster impacts are
 /// shorter), so the first contact is still on when its twin starts; distance: the smallest grain
 /// radius (75 um), against R theta = 12 um across the tube's facets. A genuine second impact (a
-/// bounce) comes back after a flight, about 1 us or more later.
+/// bounce) comes back after a flight, about 1 us or more later. Since dem::MeshWall merges touches
+/// within 20 degrees of each other (session 9), the facets of the chamber, cone and tube no longer
+/// make such twins; the rule stays for the real corners (the 30-degree chamber/cone corner, the
+/// side inlet's rim), where a grain pressed into the corner touches two faces.
 inline void same_impact_rule(coupling::nozzle_tracker_params& tp, const dem::injector_options& io) {
   const dem::HertzMindlin gw(garnet, tungsten_carbide, 0.5, 0.3);
   const double r = 0.5 * io.sizes.max_diameter_m, m = 4.0 / 3.0 * units::pi * r * r * r * io.density_kg_m3;

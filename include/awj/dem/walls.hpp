@@ -9,9 +9,19 @@
 // 1e-6 of the radius) is the same contact seen from a neighbour face and is dropped. So a sphere
 // over a flat or convex patch has one contact wherever it is (interior, shared edge, shared
 // vertex: no double counting), and no gaps, since the Voronoi regions of each triangle cover
-// space. At a concave edge the sphere touches two faces at two interior points: two contacts, as
-// it should (Hu et al. 2013-style feature priority: faces, then edges, then vertices). The mesh is
-// two-sided (the normal is the direction from the closest point to the centre). Walls may move as
+// space. At a concave edge the sphere can touch two faces at two interior points. Whether that is
+// one contact or two depends on what the mesh stands for: a tessellated smooth surface (the
+// nozzle's 48 facets around a tube) or a real corner. A touch whose normal is within
+// smooth_angle_deg of a nearer accepted touch is the same smooth surface seen from a neighbouring
+// facet and is dropped (default 20 degrees: above the nozzle's 7.5-degree facets, below its sharpest
+// real concave corner, the 30 degrees where the chamber meets the cone). Without this merge a grain
+// striking the inside of a tessellated tube of radius rho touches two facets when its centre is in
+// the wedge that projects into both, R theta wide against a facet's rho theta, whenever its overlap
+// exceeds about R theta^2 / 4 (0.4 um for a 180 um grain and 7.5-degree facets, reached in impacts
+// faster than a few m/s): about R / rho of its impacts, whatever the facet count (18 % in the 1.02 mm
+// tube), each with a doubled force and a second wall impact. Feature priority as in Hu et al. 2013:
+// faces, then edges, then vertices. The mesh is two-sided (the normal is the direction from the
+// closest point to the centre). Walls may move as
 // rigid bodies (wall_motion; the solver queries them in their own frame); the wall's curvature is ignored in the contact law (R* = grain radius), a small error for the
 // 1 mm tube and 0.09 mm grains (R* would be 1.1 R).
 #pragma once
@@ -23,6 +33,7 @@
 
 #include "../core/errors.hpp"
 #include "../core/types.hpp"
+#include "../core/units.hpp"
 #include "../geometry/closest_point.hpp"
 #include "../geometry/triangle_mesh.hpp"
 
@@ -120,10 +131,16 @@ struct CylinderWall {
 
 class MeshWall {
  public:
-  /// cell_size_m: edge of the face grid (0: the mean face edge length).
-  explicit MeshWall(geometry::TriangleMesh mesh, real cell_size_m = 0) : mesh_(std::move(mesh)) {
+  /// cell_size_m: edge of the face grid (0: the mean face edge length). smooth_angle_deg: touches
+  /// whose normals differ by less than this are one contact (the nearest); 0 keeps every face's
+  /// touch (a mesh of real corners only). It must exceed the facet angle of any tessellated curved
+  /// surface and stay below the mesh's sharpest concave corner that should push twice.
+  explicit MeshWall(geometry::TriangleMesh mesh, real cell_size_m = 0, real smooth_angle_deg = 20) : mesh_(std::move(mesh)) {
     mesh_.validate();
     if (mesh_.num_faces() == 0) throw invalid_argument("mesh wall face count", 0, ">= 1");
+    if (!(smooth_angle_deg >= 0 && smooth_angle_deg < 90))
+      throw invalid_argument("mesh wall smooth_angle_deg", smooth_angle_deg, "[0, 90)");
+    cos_smooth_ = smooth_angle_deg > 0 ? std::cos(units::deg(smooth_angle_deg)) : 2;
     real h = cell_size_m;
     if (h <= 0) {
       real sum = 0;
@@ -232,6 +249,10 @@ class MeshWall {
       if (redundant) continue;
       const real dist = std::sqrt(q.d2);
       const vec3 n = dist > 0 ? vec3((centre - q.p) / dist) : mesh_.normal(q.f);
+      // 3. a touch nearly parallel to a nearer accepted one is the same smooth surface (a
+      //    neighbouring facet of a tessellated curve), not a second contact
+      for (int a = 0; a < found && !redundant; ++a) redundant = out[a].normal.dot(n) > cos_smooth_;
+      if (redundant) continue;
       out[found++] = {r - dist, n, q.p, q.f, mesh_.region_of(q.f)};
     }
     return found;
@@ -246,6 +267,7 @@ class MeshWall {
   }
 
   geometry::TriangleMesh mesh_;
+  real cos_smooth_ = 2;  // cos(smooth_angle_deg); 2 merges nothing
   vec3 lo_;
   real h_ = 1;
   long long dims_[3] = {1, 1, 1};

@@ -151,7 +151,9 @@ TEST_CASE("coupling: the nozzle tracker counts a grain pressed across a facet ed
   // A faceted wall: two flat facets (two triangles each) meeting along the y axis in a shallow
   // trough, each rising at 3.75 degrees (the 7.5 degrees between neighbouring facets of the 48-gon
   // tube). A 180 um garnet grain falls onto the fold at 400 m/s: it touches both facets at once
-  // (two face-interior contacts, 2 R sin 3.75 = 11.8 um apart), as on the nozzle's tube. A second
+  // (two face-interior contacts, 2 R sin 3.75 = 11.8 um apart). The mesh wall's smooth-surface
+  // merge (default 20 degrees) makes that one contact, as on the nozzle's tube; with the merge off
+  // (a mesh whose folds are real corners) the DEM reports two, and the tracker's rule must. A second
   // grain falls onto the middle of one facet from the same distance, at the same angle to it: one
   // contact. No gravity, no fluid: both fly freely until the contact, so both meet their facets at
   // the same speed and angle and remove the same Finnie volume, to round-off (1e-9 is ample).
@@ -162,11 +164,11 @@ TEST_CASE("coupling: the nozzle tracker counts a grain pressed across a facet ed
   m.triangles = {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
   m.region = {0, 0, 0, 0};
   m.region_names = {"wall"};
-  auto run = [&](double same_impact_s) {
+  auto run = [&](double same_impact_s, double smooth_angle_deg, int fold_contacts) {
     dem::solver_options o;
     o.max_impact_speed_m_s = 450;
     dem::Solver<Law> d(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
-    d.add_wall(dem::MeshWall(m));
+    d.add_wall(dem::MeshWall(m, 0, smooth_angle_deg));
     const double h = (R + gap) / std::cos(units::deg(3.75));  // centre height above the facet for a gap along its normal
     const awj::id_t fold = d.add_grain(vec3(0, 0, h), vec3(0, 0, -400), R, 4100);
     const awj::id_t flat = d.add_grain(vec3(-0.5 * L, 0, 0.5 * L * slope + h), vec3(0, 0, -400), R, 4100);
@@ -186,21 +188,26 @@ TEST_CASE("coupling: the nozzle tracker counts a grain pressed across a facet ed
       if (e.grain_id == fold) v_fold += e.volume_m3, ++n_fold;
       if (e.grain_id == flat) v_flat += e.volume_m3, ++n_flat;
     }
-    CHECK(n_fold == 2);  // the DEM reports a contact with each facet
+    CHECK(n_fold == fold_contacts);  // merge off: the DEM reports a contact with each facet
     CHECK(n_flat == 1);
     REQUIRE(v_flat > 0);
     return std::tuple{v_fold / v_flat, map.total_impacts(), tr.same_impacts()};
   };
-  // every contact an impact: the grain across the edge wears the wall twice
-  const auto [ratio_all, impacts_all, same_all] = run(0.0);
+  // merge off, every contact an impact: the grain across the edge wears the wall twice
+  const auto [ratio_all, impacts_all, same_all] = run(0.0, 0, 2);
   CHECK(ratio_all == doctest::Approx(2.0).epsilon(1e-9));
   CHECK(impacts_all == 3);
   CHECK(same_all == 0);
-  // with the rule: one impact, the volume of one
-  const auto [ratio, impacts, same] = run(0.3e-6);
+  // merge off, with the rule: one impact, the volume of one
+  const auto [ratio, impacts, same] = run(0.3e-6, 0, 2);
   CHECK(ratio == doctest::Approx(1.0).epsilon(1e-9));
   CHECK(impacts == 2);
   CHECK(same == 1);
+  // the default merge: one contact, so one impact even without the rule
+  const auto [ratio_m, impacts_m, same_m] = run(0.0, 20, 1);
+  CHECK(ratio_m == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(impacts_m == 2);
+  CHECK(same_m == 0);
 }
 
 TEST_CASE("coupling: the nozzle jet field puts the tube's water over the bore - on the jet's radius - or as a spray carrying the jet's mass flow") {

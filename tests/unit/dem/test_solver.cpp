@@ -531,6 +531,93 @@ TEST_CASE("dem: mesh wall: shared edges and vertices count once - no gaps betwee
   }
 }
 
+TEST_CASE("dem: mesh wall: a tessellated tube is one smooth surface - one impact wherever a grain strikes it - real corners still push twice") {
+  // The nozzle's tube: radius 0.51 mm in 48 facets (7.5 degrees), each quad split in two. A 180 um
+  // garnet grain flies radially at 20 m/s from near the axis into the wall at azimuths spread
+  // over one facet, from its centre line across the edge. A smooth tube gives one impact and a
+  // rebound at e v. With the merge off (smooth_angle_deg = 0) a strike whose centre projects into
+  // both facets touches both: two impacts and a doubled force.
+  const int N = 48;
+  const real rho_t = 0.51e-3, Lz = 1e-3, theta = 2 * pi / N;
+  geometry::TriangleMesh tube;
+  for (int ring = 0; ring < 2; ++ring)
+    for (int k = 0; k < N; ++k)
+      tube.vertices.push_back(vec3(rho_t * std::cos(k * theta), rho_t * std::sin(k * theta), ring ? Lz / 2 : -Lz / 2));
+  for (index_t k = 0; k < N; ++k) {
+    const index_t k1 = (k + 1) % N;
+    tube.triangles.push_back({k, k1, N + k1});
+    tube.triangles.push_back({k, N + k1, N + k});
+  }
+  const elastic_material garnet{250e9, 0.27};
+  const HertzMindlin wall(garnet, elastic_material{550e9, 0.31}, 0.8, 0.0);
+  const real R = 90e-6, rho = 4100, v = 20;
+  constexpr int samples = 60;  // azimuths from the facet's centre line (k = 0) to past its edge
+  auto strike = [&](real smooth_deg, real phi, std::size_t& impacts, real& rebound) {
+    dem::solver_options o;
+    o.max_impact_speed_m_s = 30;
+    dem::Solver<HertzMindlin> s(wall, wall, dem::NoRolling{}, o);
+    s.add_wall(dem::MeshWall(tube, 0, smooth_deg));
+    const vec3 u(std::cos(phi), std::sin(phi), 0);
+    s.add_grain((rho_t - R - 2e-6) * u, v * u, R, rho);
+    const real dt = s.stable_dt(), free_m = rho_t * std::cos(theta / 2) - R;  // clear of every facet
+    for (int k = 0; k < 4000; ++k) {
+      s.step(dt);
+      if (s.velocities()[0].dot(u) < 0 && s.positions()[0].norm() < free_m) break;  // rebounded
+    }
+    impacts = s.total_impacts();
+    rebound = s.velocities()[0].norm();
+  };
+  int doubled_off = 0, doubled_on = 0;
+  real worst_rebound = 0;
+  for (int k = 0; k < samples; ++k) {
+    // the facet spans azimuths [0, theta]; its centre line is theta / 2, its edge theta
+    const real phi = theta / 2 + (0.75 * theta) * k / (samples - 1);
+    std::size_t n_on = 0, n_off = 0;
+    real e_on = 0, e_off = 0;
+    strike(20, phi, n_on, e_on);
+    strike(0, phi, n_off, e_off);
+    doubled_on += n_on != 1;
+    doubled_off += n_off == 2;
+    CHECK(n_on == 1);
+    worst_rebound = std::max(worst_rebound, std::abs(e_on / (0.8 * v) - 1));
+  }
+  // 1 %: the restitution tests' tolerance for Hertz with this damping (the rebound is along the
+  // nearest facet's normal, at most 3.75 degrees off radial, but its speed is e v on any plane)
+  CHECK(worst_rebound < 0.01);
+  CHECK(doubled_on == 0);
+  // The defect the merge removes: the centre projects into both facets within R tan(theta/2) of
+  // the edge on either side (the wedge between the facets' normal planes through their shared
+  // edge, at the centre's distance R from the wall), i.e. within an azimuth of R tan(theta / 2) /
+  // (rho_t - R) of the edge. Samples cover the half facet up to the edge and a quarter facet past
+  // it, so the doubled share of the samples is that azimuth over 0.75 theta, minus a sample at
+  // most either end (the overlap here, about 1.5 um, exceeds R theta^2 / 4 = 0.39 um, so the whole
+  // wedge touches twice).
+  const real expected = 2 * R * std::tan(theta / 2) / (rho_t - R) / (0.75 * theta) * samples;
+  CHECK(std::abs(doubled_off - expected) <= 2);
+  {
+    // A real corner of 30 degrees (the chamber wall meeting the cone) pushes twice with the
+    // default: a valley of two faces whose normals are 30 degrees apart; a grain sitting in it
+    // touches both.
+    const real L = 1e-3, a = units::deg(30);
+    geometry::TriangleMesh c;
+    // face 1: z = 0 for x in [0, L]; face 2: from the x = 0 line rising along (-cos a, 0, sin a)
+    const vec3 t2(-std::cos(a), 0, std::sin(a));
+    c.vertices = {vec3(0, -L, 0), vec3(L, -L, 0), vec3(L, L, 0), vec3(0, L, 0), vec3(0, -L, 0) + L * t2, vec3(0, L, 0) + L * t2};
+    c.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {0, 5, 4}};
+    dem::Solver<HertzMindlin> s(wall, wall);
+    s.add_wall(dem::MeshWall(c));
+    // on the bisector of the valley (between the face normals +z and n2), at distance R - d of both
+    const vec3 n1(0, 0, 1), n2(std::sin(a), 0, std::cos(a));
+    const real d = 1e-7;
+    const vec3 bis = (n1 + n2).normalized();
+    s.add_grain(vec3(0, 0.1e-3, 0) + (R - d) / bis.dot(n1) * bis, vec3::Zero(), R, rho);
+    s.compute_forces(0);
+    CHECK(s.impacts().size() == 2);
+  }
+  CHECK_THROWS_AS(dem::MeshWall(tube, 0, 90), awj::invalid_argument);
+  CHECK_THROWS_AS(dem::MeshWall(tube, 0, -1), awj::invalid_argument);
+}
+
 TEST_CASE("dem: injector: mass rate within one grain - sizes in the sieve range following the law - never overlapping") {
   const elastic_material garnet{250e9, 0.27};
   const HertzMindlin law(garnet, garnet, 0.5, 0.3);
