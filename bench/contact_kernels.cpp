@@ -9,10 +9,15 @@
 //   step_*      : full velocity-Verlet steps (kick, drift + periodic wrap, skin check and neighbour
 //                 update when due, forces, kick, finiteness check); particle_steps_per_second.
 //   rebuild     : one neighbour-list rebuild with the history transfer (forced).
+//   mesh_wall_touches/<smooth_deg>: dem::MeshWall::touches on the Table 1 nozzle mesh (48
+//                 segments), 4096 spheres of radius 90 um pressed 0-2 um into the focusing tube at
+//                 random azimuths and heights; smooth_deg 20 (the default merge) and 0 (every
+//                 facet's touch kept); counter touches_per_second (queries).
 // Run: build/<dir>/bench/contact_kernels --benchmark_format=json --benchmark_out=contact_kernels.json
 #include <benchmark/benchmark.h>
 
 #include <awj/dem.hpp>
+#include <awj/geometry/nozzle.hpp>
 #include <memory>
 #include <random>
 
@@ -93,8 +98,35 @@ void rebuild(benchmark::State& state) {
   }
   state.counters["particles"] = static_cast<double>(s->size());
 }
+void mesh_wall_touches(benchmark::State& state) {
+  const geometry::Nozzle nz = geometry::make_nozzle(geometry::NozzleParams{});
+  const dem::MeshWall wall(nz.mesh, 0, static_cast<real>(state.range(0)));
+  const real R = 90e-6, rho_t = 0.5 * nz.params.tube_diameter_m;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<real> phi(0, 2 * 3.14159265358979323846), z(nz.z_tube_start_m + 1e-3, nz.z_exit_m - 1e-3),
+      press(0, 2e-6);
+  std::vector<vec3> centres(4096);
+  for (auto& c : centres) {
+    const real a = phi(rng), r = rho_t - R + press(rng);
+    c = vec3(r * std::cos(a), r * std::sin(a), z(rng));
+  }
+  std::size_t touches = 0;
+  real sum = 0;
+  for (auto _ : state) {
+    for (const auto& c : centres) {
+      std::array<dem::wall_touch, 4> t;
+      const int k = wall.touches(c, R, t, 4);
+      touches += static_cast<std::size_t>(k);
+      for (int q = 0; q < k; ++q) sum += t[static_cast<std::size_t>(q)].overlap_m;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["touches_per_second"] = benchmark::Counter(static_cast<double>(state.iterations() * centres.size()), benchmark::Counter::kIsRate);
+  state.counters["contacts_per_query"] = static_cast<double>(touches) / static_cast<double>(state.iterations() * centres.size());
+}
 }  // namespace
 
+BENCHMARK(mesh_wall_touches)->Arg(20)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(contacts, hertz_mindlin, hertz(), dem::NoRolling{})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(contacts, hertz_mindlin_portable, hertz(), dem::NoRolling{}, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(contacts, linear_spring_dashpot, linear(), dem::NoRolling{})->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -59,6 +59,7 @@ inline const dem::elastic_material tungsten_carbide{550e9, 0.31};  // the study'
 
 struct stats {
   double mean = NAN, p10 = NAN, p50 = NAN, p90 = NAN;
+  double standard_error = NAN;  ///< of the mean: sample standard deviation / sqrt(n), n >= 2
   std::size_t n = 0;
 };
 inline stats describe(std::vector<double> v) {
@@ -69,6 +70,11 @@ inline stats describe(std::vector<double> v) {
   double sum = 0;
   for (double x : v) sum += x;
   s.mean = sum / static_cast<double>(v.size());
+  if (v.size() >= 2) {
+    double sq = 0;
+    for (double x : v) sq += (x - s.mean) * (x - s.mean);
+    s.standard_error = std::sqrt(sq / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+  }
   auto q = [&](double f) {
     const double at = f * static_cast<double>(v.size() - 1);
     const auto lo = static_cast<std::size_t>(std::floor(at));
@@ -83,8 +89,34 @@ inline stats describe(std::vector<double> v) {
 inline std::string num_text(double v) { return std::isfinite(v) ? io::csv_table::format(v) : std::string("n/a"); }
 inline io::json_object to_json(const stats& s) {
   io::json_object o;
-  o.set("mean", s.mean).set("p10", s.p10).set("p50", s.p50).set("p90", s.p90).set("count", static_cast<long long>(s.n));
+  o.set("mean", s.mean).set("standard_error", s.standard_error).set("p10", s.p10).set("p50", s.p50).set("p90", s.p90);
+  o.set("count", static_cast<long long>(s.n));
   return o;
+}
+/// summary.json's exit_flow: is the exit flow statistically steady (coupling::exit_flow_steadiness)?
+inline io::json_object to_json(const coupling::exit_steadiness& r) {
+  io::json_object o;
+  o.set("exits", static_cast<long long>(r.exits));
+  o.set("early_half_mean_speed_m_s", r.early_mean_speed_m_s).set("early_half_standard_error_m_s", r.early_standard_error_m_s);
+  o.set("late_half_mean_speed_m_s", r.late_mean_speed_m_s).set("late_half_standard_error_m_s", r.late_standard_error_m_s);
+  o.set("speed_drift_m_s", r.speed_drift_m_s).set("speed_drift_standard_error_m_s", r.speed_drift_standard_error_m_s);
+  o.set("speed_steady", r.speed_steady);
+  o.set("quarter_us", units::to_us(r.quarter_s)).set("third_quarter_exits", static_cast<long long>(r.third_quarter_exits));
+  o.set("last_quarter_exits", static_cast<long long>(r.last_quarter_exits));
+  o.set("last_quarter_exit_rate_to_feed", r.exit_to_feed()).set("rate_steady", r.rate_steady).set("steady", r.steady());
+  o.set("tests", "speed: |late - early half's mean| <= 2 standard errors; rate: the exits of the last two quarters of "
+                 "[first exit, end], |n4 - n3| <= 2 sqrt(n3 + n4)");
+  return o;
+}
+/// The stdout line's word on it.
+inline std::string steadiness_text(const coupling::exit_steadiness& r) {
+  if (r.exits < 8) return "too few exits to judge steadiness";
+  if (r.steady()) return "exit flow statistically steady";
+  std::string t = "exit flow not yet steady (";
+  if (!r.speed_steady) t += "speed drift " + io::csv_table::format(r.speed_drift_m_s) + " +- " + io::csv_table::format(r.speed_drift_standard_error_m_s) + " m/s";
+  if (!r.speed_steady && !r.rate_steady) t += ", ";
+  if (!r.rate_steady) t += "exits per quarter " + std::to_string(r.third_quarter_exits) + " then " + std::to_string(r.last_quarter_exits);
+  return t + "; a longer --end-us gives more exits)";
 }
 
 /// The nozzle wall without its three open caps (water inlet, grain inlet, outlet).
@@ -492,6 +524,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     s.set("class_a_exit_speed_m_s", to_json(sa_a));
     s.set("class_b_exit_speed_m_s", to_json(sa_b));
     size_breakdown(s, tracker.exits());
+    const auto steady = coupling::exit_flow_steadiness(tracker.exits(), units::kg_per_min(c.abrasive_kg_min), sim.dem().time_s());
+    s.set("exit_flow", to_json(steady));
     // deepest wear
     const std::string worn_region = wear_summary(s, wear, walls);
     io::json_object grains;
@@ -527,7 +561,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     save_exits(tracker.exits(), out / "exits.csv");
     line = "one-way: " + std::to_string(tracker.exits().size()) + " grains left at " + num_text(sa.mean) +
            " m/s mean (class a " + num_text(sa_a.mean) + ", class b " + num_text(sa_b.mean) +
-           "); deepest wear in " + worn_region;
+           "); deepest wear in " + worn_region + "; " + steadiness_text(steady);
   } else if (c.fidelity == "two-way") {
     two_way_options o;
     o.dx_um = c.dx_um;

@@ -475,6 +475,10 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   s.set("exit_statistics_grains", "two-way: grains whose first water was the SPH window's own (not its prefill) and which entered the tube inside the window, " +
                                       std::to_string(sa.n) + " exits (class a " + std::to_string(sa_a.n) + ", class b " + std::to_string(sa_b.n) + ")");
   size_breakdown(s, tw_exits.exits);
+  // steadiness of the whole exit flow (every exit, whatever water it met first: the flow the
+  // tube delivers), on the DEM's clock, which runs on through the three phases
+  const auto steady = coupling::exit_flow_steadiness(tracker.exits(), io.mass_flow_kg_s, simC.dem().time_s());
+  s.set("exit_flow", to_json(steady));
   const std::string region = wear_summary(s, wear, walls);
   io::json_object grains_j;
   double present_kg = 0;
@@ -603,7 +607,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
          " two-way grains (first water the SPH window's) left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + " of " +
          std::to_string(sa_a.n) + ", class b " + num_text(sa_b.mean) + " of " + std::to_string(sa_b.n) + "), ratio to the water " +
          num_text(sa.mean / water_exit) + "; " + std::to_string(ow.all.size()) + " one-way-first grains at " + num_text(describe(ow.all).mean) + "; window water " +
-         num_text(exit_count ? exit_sum / static_cast<double>(exit_count) : NAN) + " m/s; deepest wear in " + region;
+         num_text(exit_count ? exit_sum / static_cast<double>(exit_count) : NAN) + " m/s; deepest wear in " + region + "; " + steadiness_text(steady);
 }
 
 }  // namespace nozzle_detail

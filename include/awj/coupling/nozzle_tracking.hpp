@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "../core/errors.hpp"
 #include "../core/soa.hpp"
 #include "../core/types.hpp"
 #include "../dem/wall_impact.hpp"
@@ -53,13 +55,80 @@ class GrainSource {
 enum class grain_class : std::uint8_t { unknown = 0, a_jet_first = 1, b_wall_first = 2 };
 
 struct grain_exit {
-  real time_s;
+  real time_s;  ///< the DEM solver's time at the exit
   id_t id;
   real speed_m_s;        ///< |v| at the exit plane
   real axial_speed_m_s;  ///< v . axis
   real mass_kg;
   grain_class cls;
 };
+
+/// Is a run's exit flow statistically steady? Two tests, each against its own counting noise:
+/// - speed: the exits in time order, split into an early and a late half; the drift is the late
+///   mean speed minus the early one, with the standard error sqrt(se_early^2 + se_late^2) of two
+///   independent means; steady when |drift| <= 2 se (a two-sided test at about 95 %).
+/// - rate: the numbers of exits n3, n4 in the last two quarters of [first exit, end] (equal
+///   lengths); for a steady flow both are Poisson with the same mean, so n4 - n3 has variance
+///   n3 + n4; steady when |n4 - n3| <= 2 sqrt(n3 + n4). The exited mass rate over the last quarter
+///   is also reported against the feed (grains lost through another opening keep it below 1).
+/// Fewer than 8 exits: nothing is steady (the fields stay NaN / 0).
+struct exit_steadiness {
+  std::size_t exits = 0;
+  real early_mean_speed_m_s = NAN, early_standard_error_m_s = NAN;
+  real late_mean_speed_m_s = NAN, late_standard_error_m_s = NAN;
+  real speed_drift_m_s = NAN, speed_drift_standard_error_m_s = NAN;
+  bool speed_steady = false;
+  real quarter_s = NAN;                   ///< length of each of the last two quarters
+  std::size_t third_quarter_exits = 0, last_quarter_exits = 0;
+  real last_quarter_exit_rate_kg_s = NAN;  ///< exited mass in the last quarter / its length
+  real feed_rate_kg_s = NAN;
+  bool rate_steady = false;
+  bool steady() const noexcept { return speed_steady && rate_steady; }
+  /// last_quarter_exit_rate_kg_s / feed_rate_kg_s
+  real exit_to_feed() const noexcept { return last_quarter_exit_rate_kg_s / feed_rate_kg_s; }
+};
+
+/// The steadiness of the exits up to end_time_s (the run's simulated time) of a run fed at
+/// feed_rate_kg_s (exit_steadiness).
+inline exit_steadiness exit_flow_steadiness(const std::vector<grain_exit>& exits, real feed_rate_kg_s, real end_time_s) {
+  if (!(feed_rate_kg_s > 0 && std::isfinite(feed_rate_kg_s))) throw invalid_argument("exit steadiness feed_rate_kg_s", feed_rate_kg_s, "finite and > 0");
+  if (!std::isfinite(end_time_s)) throw invalid_argument("exit steadiness end_time_s", end_time_s, "finite");
+  for (const auto& x : exits)
+    if (!(x.time_s <= end_time_s))
+      throw invalid_argument("exit steadiness end_time_s", end_time_s, ">= every exit's time (one exits at " + std::to_string(x.time_s) + " s)");
+  exit_steadiness r;
+  r.exits = exits.size();
+  r.feed_rate_kg_s = feed_rate_kg_s;
+  if (exits.size() < 8) return r;
+  std::vector<grain_exit> e(exits.begin(), exits.end());
+  std::stable_sort(e.begin(), e.end(), [](const grain_exit& a, const grain_exit& b) { return a.time_s < b.time_s; });
+  auto mean_se = [&](std::size_t from, std::size_t to, real& mean, real& se) {
+    const real n = static_cast<real>(to - from);
+    real sum = 0, sq = 0;
+    for (std::size_t k = from; k < to; ++k) sum += e[k].speed_m_s;
+    mean = sum / n;
+    for (std::size_t k = from; k < to; ++k) sq += (e[k].speed_m_s - mean) * (e[k].speed_m_s - mean);
+    se = std::sqrt(sq / (n - 1) / n);
+  };
+  const std::size_t half = e.size() / 2;
+  mean_se(0, half, r.early_mean_speed_m_s, r.early_standard_error_m_s);
+  mean_se(half, e.size(), r.late_mean_speed_m_s, r.late_standard_error_m_s);
+  r.speed_drift_m_s = r.late_mean_speed_m_s - r.early_mean_speed_m_s;
+  r.speed_drift_standard_error_m_s = std::hypot(r.early_standard_error_m_s, r.late_standard_error_m_s);
+  r.speed_steady = std::abs(r.speed_drift_m_s) <= 2 * r.speed_drift_standard_error_m_s;
+  const real t0 = e.front().time_s;
+  r.quarter_s = 0.25 * (end_time_s - t0);
+  const real t3 = end_time_s - 2 * r.quarter_s, t4 = end_time_s - r.quarter_s;
+  real m4 = 0;
+  for (const auto& x : e) {
+    if (x.time_s >= t4) ++r.last_quarter_exits, m4 += x.mass_kg;
+    else if (x.time_s >= t3) ++r.third_quarter_exits;
+  }
+  if (r.quarter_s > 0) r.last_quarter_exit_rate_kg_s = m4 / r.quarter_s;
+  const real n3 = static_cast<real>(r.third_quarter_exits), n4 = static_cast<real>(r.last_quarter_exits);
+  r.rate_steady = r.quarter_s > 0 && n3 + n4 > 0 && std::abs(n4 - n3) <= 2 * std::sqrt(n3 + n4);
+  return r;
+}
 
 struct nozzle_tracker_params {
   real z_exit_m;              ///< tube exit plane: grains beyond it have left
@@ -69,7 +138,8 @@ struct nozzle_tracker_params {
   int sample_every = 50;      ///< steps between axial samples
   bool log_impacts = false;   ///< keep every mesh impact with its wear volume (impact_log())
   /// One impact on two faces: a sphere pressed across the edge between two facets of a faceted
-  /// wall touches both, so the DEM reports a contact with each, a few ns apart, at points about
+  /// wall that dem::MeshWall does not merge (facets more than its smooth_angle_deg apart, or a
+  /// real concave corner) touches both, so the DEM reports a contact with each, a few ns apart, at points about
   /// R theta apart (theta: the angle between the facets; 12 um for a 90 um grain on the 48-gon
   /// tube), each with the grain's whole speed. A smooth wall would see one impact. A mesh impact of
   /// a grain that starts less than same_impact_s after its previous counted mesh impact and less
@@ -151,7 +221,9 @@ class NozzleTracker {
       if (c == grain_class::unknown && detail::grain_in_water(in_water_, x[i], rad[i])) c = grain_class::a_jet_first;
       const real z = x[i].z();
       if (z > p_.z_exit_m) {
-        exits_.push_back({sim.time_s(), id[i], v[i].norm(), v[i].z(), m[i], c});
+        // the DEM's clock, as the wall impacts': a run in phases (the two-way rung's spin-up,
+        // window and tail, each a Simulation of its own) keeps one time axis
+        exits_.push_back({dem.time_s(), id[i], v[i].norm(), v[i].z(), m[i], c});
         exited_kg_ += m[i];
         remove_[i] = 1;
         any = true;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <numbers>
+#include <random>
 #include <awj/coupling/drag.hpp>
 #include <awj/coupling/nozzle_tracking.hpp>
 #include <awj/coupling/prescribed_flow.hpp>
@@ -575,4 +576,80 @@ TEST_CASE("coupling: the nozzle jet field's Gaussian spray carries the jet's mas
     CHECK_FALSE(jet.sample(vec3(1.01 * rc, 0, z)).water);
     CHECK_FALSE(jet.straddles_boundary(vec3(rc, 0, z), 90e-6));  // no edge: the gradient rule's
   }
+}
+
+namespace {
+// Exits of a synthetic run: Poisson arrivals on [t0, t0 + T] with an intensity rising as
+// (t - t0)^ramp (ramp 0: constant), n expected in all, speeds normal(mean + rise * (t - t0) / T, sd).
+std::vector<coupling::grain_exit> synthetic_exits(std::uint64_t seed, double n, double ramp, double rise, double t0 = 1.3e-3,
+                                                  double T = 1.2e-3) {
+  std::mt19937_64 rng(seed);
+  std::poisson_distribution<int> count(n);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> speed(523, 2.5);
+  std::vector<coupling::grain_exit> e(static_cast<std::size_t>(count(rng)));
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    const double f = std::pow(u(rng), 1 / (1 + ramp));  // inverse of the cumulative (t / T)^(1 + ramp)
+    e[k] = {t0 + f * T, static_cast<awj::id_t>(k), speed(rng) + rise * f, 0, 1.25e-8, coupling::grain_class::a_jet_first};
+  }
+  return e;
+}
+}  // namespace
+
+TEST_CASE("coupling: exit steadiness - exact on a small case - its two tests false-alarm at about 5 % and catch a rising rate and a drifting speed") {
+  // Hand-computed: speeds 1..8 m/s at t = 1..8 s, end 8 s. Halves {1..4}, {5..8}: means 2.5 and
+  // 6.5, each standard error sqrt(var / 4) = sqrt((5/3) / 4); drift 4 +- sqrt(2 * 5/12). Quarters
+  // of [1, 8]: 1.75 s, the third [4.5, 6.25) holds t = 5, 6, the last [6.25, 8] t = 7, 8.
+  std::vector<coupling::grain_exit> e;
+  for (int k = 1; k <= 8; ++k) e.push_back({double(k), awj::id_t(k), double(k), double(k), 1e-8, coupling::grain_class::a_jet_first});
+  const auto r = coupling::exit_flow_steadiness(e, 1e-8, 8);
+  CHECK(r.early_mean_speed_m_s == doctest::Approx(2.5).epsilon(1e-14));
+  CHECK(r.late_mean_speed_m_s == doctest::Approx(6.5).epsilon(1e-14));
+  CHECK(r.early_standard_error_m_s == doctest::Approx(std::sqrt(5.0 / 12)).epsilon(1e-14));
+  CHECK(r.speed_drift_m_s == doctest::Approx(4).epsilon(1e-14));
+  CHECK(r.speed_drift_standard_error_m_s == doctest::Approx(std::sqrt(5.0 / 6)).epsilon(1e-14));
+  CHECK_FALSE(r.speed_steady);  // 4 > 2 * 0.91
+  CHECK(r.third_quarter_exits == 2);
+  CHECK(r.last_quarter_exits == 2);
+  CHECK(r.rate_steady);
+  CHECK(r.last_quarter_exit_rate_kg_s == doctest::Approx(2e-8 / 1.75).epsilon(1e-14));
+  CHECK(r.exit_to_feed() == doctest::Approx(2.0 / 1.75).epsilon(1e-14));
+  // order does not matter
+  std::reverse(e.begin(), e.end());
+  CHECK(coupling::exit_flow_steadiness(e, 1e-8, 8).speed_drift_m_s == doctest::Approx(4).epsilon(1e-14));
+  // too few exits: nothing is steady; bad input names the parameter
+  e.resize(7);
+  CHECK_FALSE(coupling::exit_flow_steadiness(e, 1e-8, 8).steady());
+  CHECK_THROWS_AS(coupling::exit_flow_steadiness(e, 0, 8), awj::invalid_argument);
+  CHECK_THROWS_AS(coupling::exit_flow_steadiness(e, 1e-8, 5), awj::invalid_argument);  // before the last exit (t = 8)
+
+  // Calibration on 400 synthetic steady runs of about 200 exits (the default run's size): each
+  // test is built to fail a steady flow about 5 % of the time (2 standard errors; the rate test's
+  // Poisson counts are close to normal at about 50 per quarter). Expected 20 of 400, binomial
+  // standard deviation 4.4: [6, 38] is about 3 standard deviations either side, wide enough
+  // for the discreteness of the counts.
+  int speed_alarms = 0, rate_alarms = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    const auto s = coupling::exit_flow_steadiness(synthetic_exits(seed, 200, 0, 0), 1e-5, 2.5e-3);
+    speed_alarms += !s.speed_steady;
+    rate_alarms += !s.rate_steady;
+  }
+  CHECK(speed_alarms >= 6);
+  CHECK(speed_alarms <= 38);
+  CHECK(rate_alarms >= 6);
+  CHECK(rate_alarms <= 38);
+  // Power: exits rising linearly in rate (ramp 1) give quarter counts in the ratio 0.21875 /
+  // 0.15625 = 1.4; with 2000 exits (about 312 and 437) the difference is 4.6 standard deviations,
+  // so the test misses it about once in a million; a 5 m/s rise of the speed over the run (a
+  // drift of 2.5 m/s between the halves; per half a spread of sqrt(2.5^2 + 2.5^2 / 12) = 2.6 m/s
+  // over about 1000 exits, so a standard error of 0.12 m/s on the drift) is 21 of them.
+  int rate_caught = 0, speed_caught = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    rate_caught += !coupling::exit_flow_steadiness(synthetic_exits(seed, 2000, 1, 0), 1e-5, 2.5e-3).rate_steady;
+    const auto d = coupling::exit_flow_steadiness(synthetic_exits(seed, 2000, 0, 5), 1e-5, 2.5e-3);
+    speed_caught += !d.speed_steady;
+    CHECK(d.speed_drift_m_s == doctest::Approx(2.5).epsilon(0.2));  // 2.5 +- 0.5: over 4 standard errors
+  }
+  CHECK(rate_caught == 100);
+  CHECK(speed_caught == 100);
 }
