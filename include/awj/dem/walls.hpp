@@ -18,8 +18,8 @@
 // striking the inside of a tessellated tube of radius rho touches two facets when its centre is in
 // the wedge that projects into both, R theta wide against a facet's rho theta, whenever its overlap
 // exceeds about R theta^2 / 4 (0.4 um for a 180 um grain and 7.5-degree facets, reached in impacts
-// faster than a few m/s): about R / rho of its impacts, whatever the facet count (18 % in the 1.02 mm
-// tube), each with a doubled force and a second wall impact. Feature priority as in Hu et al. 2013:
+// faster than a few m/s): a share R / (rho - R) of its strikes, whatever the facet count (21 % in
+// the 1.02 mm tube), each with a doubled force and a second wall impact. Feature priority as in Hu et al. 2013:
 // faces, then edges, then vertices. The mesh is two-sided (the normal is the direction from the
 // closest point to the centre). Walls may move as
 // rigid bodies (wall_motion; the solver queries them in their own frame); the wall's curvature is ignored in the contact law (R* = grain radius), a small error for the
