@@ -148,7 +148,11 @@ class NozzleJetField {
   using profile = nozzle_jet_params::jet_profile_model;
 
  public:
-  explicit NozzleJetField(nozzle_jet_params p) : p_(std::move(p)) { p_.validate(); }
+  explicit NozzleJetField(nozzle_jet_params p) : p_(std::move(p)) {
+    p_.validate();
+    tan_spread_ = std::tan(p_.spreading_half_angle_rad);  // taken per sample before session 9: about 5 % of a one-way run (perf)
+    cos_spread_ = std::cos(p_.spreading_half_angle_rad);
+  }
 
   flow_sample sample(const vec3& x) const noexcept {
     flow_sample s;
@@ -180,7 +184,7 @@ class NozzleJetField {
   /// slant is taken as cos(beta) times the radial gap).
   real distance_to_water_m(const vec3& x) const noexcept {
     const real z = x.z(), r = std::hypot(x.x(), x.y());
-    const real zo = p_.z_orifice_exit_m, zt = p_.z_tube_start_m, ze = p_.z_exit_m, cb = std::cos(p_.spreading_half_angle_rad);
+    const real zo = p_.z_orifice_exit_m, zt = p_.z_tube_start_m, ze = p_.z_exit_m, cb = cos_spread_;
     real jet;  // to the chamber's jet
     if (z < zo) jet = std::hypot(zo - z, std::max<real>(0, r - chamber_water_radius_m(zo)));
     else if (z < zt) jet = std::max<real>(0, r - chamber_water_radius_m(z)) * cb;
@@ -196,7 +200,7 @@ class NozzleJetField {
   bool straddles_boundary(const vec3& x, real radius_m) const noexcept {
     if (!(distance_to_water_m(x) < radius_m)) return false;  // wholly dry
     const real z = x.z(), r = std::hypot(x.x(), x.y()), a = radius_m;
-    const real zo = p_.z_orifice_exit_m, zt = p_.z_tube_start_m, cb = std::cos(p_.spreading_half_angle_rad);
+    const real zo = p_.z_orifice_exit_m, zt = p_.z_tube_start_m, cb = cos_spread_;
     // in the chamber: wholly in the top hat? (the Gaussian spray has no edge worth the name: its
     // cut-off holds 1e-4 of the axis' water; its smooth variation is surface_drag_gradient_N's)
     if (z - a >= zo && z + a < zt) return p_.jet_profile == profile::top_hat && (jet_radius_m(z) - r) * cb < a;
@@ -213,7 +217,7 @@ class NozzleJetField {
     return spray_volume_fraction(water_mass_flow_kg_s(), p_.water_density_kg_m3, v_m_s, units::pi * rt * rt);
   }
   real jet_radius_m(real z) const noexcept {
-    return p_.orifice_radius_m + std::max<real>(0, z - p_.z_orifice_exit_m) * std::tan(p_.spreading_half_angle_rad);
+    return p_.orifice_radius_m + std::max<real>(0, z - p_.z_orifice_exit_m) * tan_spread_;
   }
   /// Radius of the chamber's water at z: the top hat's r_j(z), or where the Gaussian spray falls to
   /// gaussian_cutoff of its axis value.
@@ -253,6 +257,7 @@ class NozzleJetField {
 
  private:
   nozzle_jet_params p_;
+  real tan_spread_ = 0, cos_spread_ = 1;  // of spreading_half_angle_rad
 };
 
 /// A uniform stream (tests, and the drag-ODE comparison).

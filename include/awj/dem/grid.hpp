@@ -1,4 +1,5 @@
-// awj/dem/grid.hpp: the DEM's neighbour search: a uniform cell grid (counting sort) that knows
+// awj/dem/grid.hpp: the DEM's neighbour search: a uniform cell grid (a counting sort into a
+// dense table of cells, or for a sparse scene the grains sorted by cell key) that knows
 // periodic boxes, producing full neighbour lists (awj::neighbour::CSR) with minimum-image
 // distances. The neighbour module's searches (BruteForce, CellList) have no periodic images, so
 // the DEM solver uses this one by default; any of them plugs in through NeighbourAdaptor for
@@ -59,6 +60,11 @@ struct minimum_image {
 
 class PeriodicGrid {
  public:
+  /// Cells at the cut-off. A dense table of cells when there are at most 4 n + 64 of them (beds,
+  /// periodic boxes); otherwise (a few hundred grains spread along a 90 mm nozzle) the grains
+  /// sorted by cell key, each cell found by binary search: O(n log n) per build whatever the
+  /// scene's extent. Before session 9 a sparse scene grew the cells until the dense table fitted,
+  /// so a grain visited 27 cells of about a millimetre, most of the scene's grains.
   void build(std::span<const vec3> x, real cell_size_m, const periodic_box& box) {
     require_positive("cell size cell_size_m", cell_size_m);
     box.validate();
@@ -74,9 +80,10 @@ class PeriodicGrid {
     }
     if (n == 0) lo = hi = vec3::Zero();
     real cell = cell_size_m;
-    // Keep the grid at most a few cells per grain (sparse scenes: a few grains in a long tube).
+    // The sparse keys must fit in 62 bits; a scene wider than that (grains kilometres apart at
+    // 0.1 mm cells) grows its cells instead.
     for (;;) {
-      long long total = 1;
+      long double total = 1;
       for (int a = 0; a < 3; ++a) {
         if (box.periodic[a]) {
           origin_[a] = box.lo_m[a];
@@ -90,23 +97,37 @@ class PeriodicGrid {
           dims_[a] = static_cast<long long>(std::floor((hi[a] - lo[a]) / cell)) + 1;
           cell_[a] = cell;
         }
-        total *= dims_[a];
+        total *= static_cast<long double>(dims_[a]);
       }
-      if (total <= 4 * static_cast<long long>(n) + 64) break;
+      if (total <= 4.0e18L) break;
       cell *= 1.5;
     }
-    const std::size_t ncell = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+    const long long ncell = dims_[0] * dims_[1] * dims_[2];
+    sparse_ = ncell > 4 * static_cast<long long>(n) + 64;
     cell_of_.resize(n);
-    start_.assign(ncell + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = cell_index(x[i]);
-      ++start_[static_cast<std::size_t>(cell_of_[i]) + 1];
-    }
-    for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+    for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(x[i]);
     sorted_.resize(n);
+    if (sparse_) {
+      // grains in increasing index within a cell, as the dense table's stable counting sort
+      for (std::size_t i = 0; i < n; ++i) sorted_[i] = static_cast<index_t>(i);
+      std::sort(sorted_.begin(), sorted_.end(), [&](index_t a, index_t b) {
+        const long long ka = cell_of_[static_cast<std::size_t>(a)], kb = cell_of_[static_cast<std::size_t>(b)];
+        return ka != kb ? ka < kb : a < b;
+      });
+      keys_.resize(n);
+      for (std::size_t s = 0; s < n; ++s) keys_[s] = cell_of_[static_cast<std::size_t>(sorted_[s])];
+      return;
+    }
+    const std::size_t nc = static_cast<std::size_t>(ncell);
+    start_.assign(nc + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++start_[static_cast<std::size_t>(cell_of_[i]) + 1];
+    for (std::size_t c = 0; c < nc; ++c) start_[c + 1] += start_[c];
     fill_.assign(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) sorted_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_of_[i])]++)] = static_cast<index_t>(i);
   }
+
+  /// Whether the last build took the sorted-key table (more cells than 4 n + 64).
+  bool sparse() const noexcept { return sparse_; }
 
   void neighbour_lists(real radius_m, neighbour::CSR& out) const {
     const real r2max = radius_m * radius_m;
@@ -136,7 +157,7 @@ class PeriodicGrid {
   }
 
  private:
-  index_t cell_index(const vec3& p) const noexcept {
+  long long cell_index(const vec3& p) const noexcept {
     long long c[3];
     for (int a = 0; a < 3; ++a) {
       long long k = static_cast<long long>(std::floor((p[a] - origin_[a]) / cell_[a]));
@@ -148,24 +169,52 @@ class PeriodicGrid {
       }
       c[a] = k;
     }
-    return static_cast<index_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+    return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
   }
 
   template <class F>
   void visit(index_t i, real r2max, F&& f) const {
     const vec3& xi = x_[static_cast<std::size_t>(i)];
-    const index_t ci = cell_of_[static_cast<std::size_t>(i)];
+    const long long ci = cell_of_[static_cast<std::size_t>(i)];
     const long long c0 = ci % dims_[0], c1 = (ci / dims_[0]) % dims_[1], c2 = ci / (dims_[0] * dims_[1]);
     // the neighbouring cells along each axis, wrapped on periodic axes; with fewer than three
     // cells along an axis the wrapped offsets coincide and each cell is visited once
     long long cz[3], cy[3], cx[3];
     const int nz = around(c2, 2, cz), ny = around(c1, 1, cy), nx = around(c0, 0, cx);
+    if (sparse_ && img_.length[0] == 0) {
+      // open along x: the row's cells c0 - 1 .. c0 + 1 are consecutive keys, so one search finds
+      // them all, in the same order (by cell, then index) as three
+      const long long x0 = std::max<long long>(c0 - 1, 0), x1 = std::min<long long>(c0 + 1, dims_[0] - 1);
+      for (int a = 0; a < nz; ++a)
+        for (int b = 0; b < ny; ++b) {
+          const long long row = (cz[a] * dims_[1] + cy[b]) * dims_[0];
+          const auto first = std::lower_bound(keys_.begin(), keys_.end(), row + x0);
+          const auto last = std::upper_bound(first, keys_.end(), row + x1);
+          for (auto it = first; it != last; ++it) {
+            const index_t j = sorted_[static_cast<std::size_t>(it - keys_.begin())];
+            if (j == i) continue;
+            vec3 d = xi - x_[static_cast<std::size_t>(j)];
+            img_.apply(d);
+            if (d.squaredNorm() < r2max) f(j);
+          }
+        }
+      return;
+    }
     for (int a = 0; a < nz; ++a)
       for (int b = 0; b < ny; ++b)
         for (int q = 0; q < nx; ++q) {
-          const std::size_t c = static_cast<std::size_t>((cz[a] * dims_[1] + cy[b]) * dims_[0] + cx[q]);
-          for (index_t s = start_[c]; s < start_[c + 1]; ++s) {
-            const index_t j = sorted_[static_cast<std::size_t>(s)];
+          const long long c = (cz[a] * dims_[1] + cy[b]) * dims_[0] + cx[q];
+          std::size_t from, to;
+          if (sparse_) {
+            const auto r = std::equal_range(keys_.begin(), keys_.end(), c);
+            from = static_cast<std::size_t>(r.first - keys_.begin());
+            to = static_cast<std::size_t>(r.second - keys_.begin());
+          } else {
+            from = static_cast<std::size_t>(start_[static_cast<std::size_t>(c)]);
+            to = static_cast<std::size_t>(start_[static_cast<std::size_t>(c) + 1]);
+          }
+          for (std::size_t s = from; s < to; ++s) {
+            const index_t j = sorted_[s];
             if (j == i) continue;
             vec3 d = xi - x_[static_cast<std::size_t>(j)];
             img_.apply(d);
@@ -195,7 +244,9 @@ class PeriodicGrid {
   minimum_image img_;
   vec3 origin_ = vec3::Zero(), cell_ = vec3::Ones();
   long long dims_[3] = {1, 1, 1};
-  std::vector<index_t> cell_of_, start_, fill_, sorted_;
+  bool sparse_ = false;
+  std::vector<long long> cell_of_, keys_;
+  std::vector<index_t> start_, fill_, sorted_;
 };
 
 /// Wraps a search of the neighbour module (BruteForce<3>, CellList<3>) as a GrainSearch for

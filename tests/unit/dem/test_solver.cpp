@@ -322,6 +322,52 @@ TEST_CASE("dem: the periodic grid finds exactly the brute-force neighbours") {
     dem::NeighbourAdaptor<neighbour::BruteForce<3>> brute;
     CHECK_THROWS_AS(brute.build(x, radius, box), awj::invalid_argument);
   }
+  {
+    // A sparse scene, as the nozzle's: 300 grains in a 5 x 5 x 90 mm box, in clusters (the inlet's
+    // crowd and single grains down the tube), at the nozzle's cut-off 2 R_max + skin = 0.22 mm:
+    // 2.4e6 cells for 300 grains, so the grid takes its sorted-key table. Open, then periodic
+    // along the tube's axis with grains at both ends (neighbours across the wrap).
+    std::vector<vec3> z(300);
+    std::uniform_real_distribution<real> ux(0, 5e-3), uz(0, 90e-3), near(-0.3e-3, 0.3e-3);
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (i < 150) z[i] = vec3(2.5e-3 + near(rng), 2.5e-3 + near(rng), 1e-3 + near(rng));             // a crowd
+      else if (i < 200) z[i] = vec3(2.5e-3 + 0.3 * near(rng), 2.5e-3 + 0.3 * near(rng), i % 2 ? 89.95e-3 + 0.15 * near(rng) : 0.05e-3 + 0.15 * near(rng));  // at both ends
+      else z[i] = vec3(ux(rng), ux(rng), uz(rng));
+    }
+    const real cut = 0.22e-3;
+    for (int config = 0; config < 3; ++config) {
+      // 0 open; 1 periodic along the axis; 2 along x too (the grid's per-cell path: rows along x
+      // wrap, so its cells are not consecutive keys)
+      CAPTURE(config);
+      const bool periodic = config > 0;
+      dem::periodic_box b;
+      if (periodic) b = {vec3::Zero(), vec3(5e-3, 5e-3, 90e-3), {config == 2, false, true}};
+      dem::PeriodicGrid grid;
+      grid.build(z, cut, b);
+      CHECK(grid.sparse());
+      neighbour::CSR a;
+      grid.neighbour_lists(cut, a);
+      const dem::minimum_image img(b);
+      std::vector<std::set<index_t>> ref(z.size());
+      std::size_t pairs = 0, across = 0;
+      for (std::size_t i = 0; i < z.size(); ++i)
+        for (std::size_t j = 0; j < z.size(); ++j) {
+          vec3 d = z[i] - z[j];
+          const bool far = std::abs(d.z()) > 45e-3;
+          img.apply(d);
+          if (i != j && d.norm() < cut) ref[i].insert(static_cast<index_t>(j)), ++pairs, across += far;
+        }
+      CHECK(as_sets(a) == ref);
+      CHECK(a.indices.size() == pairs);  // no duplicates
+      CHECK(pairs > 100);
+      if (periodic) CHECK(across > 0);  // the wrap was exercised
+      else CHECK(across == 0);
+    }
+    // the dense table for a compact scene of the same grains (cells at 4 mm: fewer than 4 n + 64)
+    dem::PeriodicGrid dense;
+    dense.build(z, 4e-3, dem::periodic_box{});
+    CHECK_FALSE(dense.sparse());
+  }
 }
 
 TEST_CASE("dem: plane wall impact event: one per contact - with the normal and tangential speed and the angle") {
