@@ -67,14 +67,8 @@ inline stats describe(std::vector<double> v) {
   s.n = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  if (v.size() >= 2) {
-    double sq = 0;
-    for (double x : v) sq += (x - s.mean) * (x - s.mean);
-    s.standard_error = std::sqrt(sq / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-  }
+  const auto me = coupling::mean_and_standard_error(v);
+  s.mean = me.mean, s.standard_error = me.standard_error;
   auto q = [&](double f) {
     const double at = f * static_cast<double>(v.size() - 1);
     const auto lo = static_cast<std::size_t>(std::floor(at));
@@ -238,6 +232,38 @@ inline void size_breakdown(io::json_object& s, const Exits& exits) {
     by.set(names[k], o);
   }
   s.set("exit_speed_by_diameter_m_s", by);
+}
+/// summary.json's tube_strikes_by_class: for the exited grains of each class, their strikes on the
+/// focusing tube's wall (counted impacts of the tracker's log, region tube) per grain, the mean
+/// normal speed and angle of those strikes, and the share of grains that struck it at all. How the
+/// classes meet the tube (docs/validation.md, "The tube's facets, session 9").
+inline void tube_strikes_by_class(io::json_object& s, const std::vector<coupling::grain_exit>& exits,
+                                  const std::vector<coupling::logged_impact>& log) {
+  std::vector<coupling::grain_class> cls_of;  // by grain id; unknown: not an exited grain
+  for (const auto& e : exits) {
+    if (static_cast<std::size_t>(e.id) >= cls_of.size()) cls_of.resize(static_cast<std::size_t>(e.id) + 1, coupling::grain_class::unknown);
+    cls_of[static_cast<std::size_t>(e.id)] = e.cls;
+  }
+  io::json_object out;
+  for (const auto c : {coupling::grain_class::a_jet_first, coupling::grain_class::b_wall_first}) {
+    long long grains = 0, strikes = 0, struck = 0;
+    double vn = 0, angle = 0;
+    std::vector<char> hit(cls_of.size(), 0);
+    for (const auto& e : exits) grains += e.cls == c;
+    for (const auto& e : log) {
+      const auto g = static_cast<std::size_t>(e.grain_id);
+      if (e.same_impact || e.region != geometry::Nozzle::tube || g >= cls_of.size() || cls_of[g] != c) continue;
+      ++strikes, vn += e.normal_speed_m_s, angle += e.angle_rad;
+      if (!hit[g]) hit[g] = 1, ++struck;
+    }
+    io::json_object o;
+    o.set("exited_grains", grains).set("strikes_per_grain", grains ? static_cast<double>(strikes) / static_cast<double>(grains) : NAN);
+    o.set("share_of_grains_that_struck", grains ? static_cast<double>(struck) / static_cast<double>(grains) : NAN);
+    o.set("mean_normal_speed_m_s", strikes ? vn / static_cast<double>(strikes) : NAN);
+    o.set("mean_angle_deg", strikes ? units::to_deg(angle / static_cast<double>(strikes)) : NAN);
+    out.set(c == coupling::grain_class::a_jet_first ? "class_a" : "class_b", o);
+  }
+  s.set("tube_strikes_by_class", out);
 }
 
 // ---- where the nozzle wears most (both DEM rungs)
@@ -526,6 +552,7 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     size_breakdown(s, tracker.exits());
     const auto steady = coupling::exit_flow_steadiness(tracker.exits(), units::kg_per_min(c.abrasive_kg_min), sim.dem().time_s());
     s.set("exit_flow", to_json(steady));
+    tube_strikes_by_class(s, tracker.exits(), tracker.impact_log());
     // deepest wear
     const std::string worn_region = wear_summary(s, wear, walls);
     io::json_object grains;

@@ -479,6 +479,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // tube delivers), on the DEM's clock, which runs on through the three phases
   const auto steady = coupling::exit_flow_steadiness(tracker.exits(), io.mass_flow_kg_s, simC.dem().time_s());
   s.set("exit_flow", to_json(steady));
+  tube_strikes_by_class(s, tracker.exits(), tracker.impact_log());
   const std::string region = wear_summary(s, wear, walls);
   io::json_object grains_j;
   double present_kg = 0;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -63,6 +64,24 @@ struct grain_exit {
   grain_class cls;
 };
 
+/// The mean of v and its standard error (sample standard deviation / sqrt(n); NaN below 2 values).
+struct mean_and_error {
+  real mean = NAN, standard_error = NAN;
+};
+inline mean_and_error mean_and_standard_error(std::span<const real> v) noexcept {
+  mean_and_error r;
+  if (v.empty()) return r;
+  real sum = 0;
+  for (real x : v) sum += x;
+  const real n = static_cast<real>(v.size());
+  r.mean = sum / n;
+  if (v.size() < 2) return r;
+  real sq = 0;
+  for (real x : v) sq += (x - r.mean) * (x - r.mean);
+  r.standard_error = std::sqrt(sq / (n - 1) / n);
+  return r;
+}
+
 /// Is a run's exit flow statistically steady? Two tests, each against its own counting noise:
 /// - speed: the exits in time order, split into an early and a late half; the drift is the late
 ///   mean speed minus the early one, with the standard error sqrt(se_early^2 + se_late^2) of two
@@ -102,17 +121,13 @@ inline exit_steadiness exit_flow_steadiness(const std::vector<grain_exit>& exits
   if (exits.size() < 8) return r;
   std::vector<grain_exit> e(exits.begin(), exits.end());
   std::stable_sort(e.begin(), e.end(), [](const grain_exit& a, const grain_exit& b) { return a.time_s < b.time_s; });
-  auto mean_se = [&](std::size_t from, std::size_t to, real& mean, real& se) {
-    const real n = static_cast<real>(to - from);
-    real sum = 0, sq = 0;
-    for (std::size_t k = from; k < to; ++k) sum += e[k].speed_m_s;
-    mean = sum / n;
-    for (std::size_t k = from; k < to; ++k) sq += (e[k].speed_m_s - mean) * (e[k].speed_m_s - mean);
-    se = std::sqrt(sq / (n - 1) / n);
-  };
+  std::vector<real> speed(e.size());
+  for (std::size_t k = 0; k < e.size(); ++k) speed[k] = e[k].speed_m_s;
   const std::size_t half = e.size() / 2;
-  mean_se(0, half, r.early_mean_speed_m_s, r.early_standard_error_m_s);
-  mean_se(half, e.size(), r.late_mean_speed_m_s, r.late_standard_error_m_s);
+  const auto early = mean_and_standard_error(std::span<const real>(speed).first(half));
+  const auto late = mean_and_standard_error(std::span<const real>(speed).subspan(half));
+  r.early_mean_speed_m_s = early.mean, r.early_standard_error_m_s = early.standard_error;
+  r.late_mean_speed_m_s = late.mean, r.late_standard_error_m_s = late.standard_error;
   r.speed_drift_m_s = r.late_mean_speed_m_s - r.early_mean_speed_m_s;
   r.speed_drift_standard_error_m_s = std::hypot(r.early_standard_error_m_s, r.late_standard_error_m_s);
   r.speed_steady = std::abs(r.speed_drift_m_s) <= 2 * r.speed_drift_standard_error_m_s;

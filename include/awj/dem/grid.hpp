@@ -181,46 +181,36 @@ class PeriodicGrid {
     // cells along an axis the wrapped offsets coincide and each cell is visited once
     long long cz[3], cy[3], cx[3];
     const int nz = around(c2, 2, cz), ny = around(c1, 1, cy), nx = around(c0, 0, cx);
-    if (sparse_ && img_.length[0] == 0) {
-      // open along x: the row's cells c0 - 1 .. c0 + 1 are consecutive keys, so one search finds
-      // them all, in the same order (by cell, then index) as three
-      const long long x0 = std::max<long long>(c0 - 1, 0), x1 = std::min<long long>(c0 + 1, dims_[0] - 1);
-      for (int a = 0; a < nz; ++a)
-        for (int b = 0; b < ny; ++b) {
-          const long long row = (cz[a] * dims_[1] + cy[b]) * dims_[0];
-          const auto first = std::lower_bound(keys_.begin(), keys_.end(), row + x0);
-          const auto last = std::upper_bound(first, keys_.end(), row + x1);
-          for (auto it = first; it != last; ++it) {
-            const index_t j = sorted_[static_cast<std::size_t>(it - keys_.begin())];
-            if (j == i) continue;
-            vec3 d = xi - x_[static_cast<std::size_t>(j)];
-            img_.apply(d);
-            if (d.squaredNorm() < r2max) f(j);
-          }
-        }
-      return;
-    }
+    auto scan = [&](std::size_t from, std::size_t to) {
+      for (std::size_t s = from; s < to; ++s) {
+        const index_t j = sorted_[s];
+        if (j == i) continue;
+        vec3 d = xi - x_[static_cast<std::size_t>(j)];
+        img_.apply(d);
+        if (d.squaredNorm() < r2max) f(j);
+      }
+    };
+    auto at = [&](auto it) { return static_cast<std::size_t>(it - keys_.begin()); };
     for (int a = 0; a < nz; ++a)
-      for (int b = 0; b < ny; ++b)
+      for (int b = 0; b < ny; ++b) {
+        const long long row = (cz[a] * dims_[1] + cy[b]) * dims_[0];
+        if (sparse_ && img_.length[0] == 0) {
+          // open along x: the row's cells c0 - 1 .. c0 + 1 are consecutive keys, so one search
+          // finds them all, in the same order (by cell, then index) as three
+          const auto first = std::lower_bound(keys_.begin(), keys_.end(), row + std::max<long long>(c0 - 1, 0));
+          scan(at(first), at(std::upper_bound(first, keys_.end(), row + std::min<long long>(c0 + 1, dims_[0] - 1))));
+          continue;
+        }
         for (int q = 0; q < nx; ++q) {
-          const long long c = (cz[a] * dims_[1] + cy[b]) * dims_[0] + cx[q];
-          std::size_t from, to;
+          const long long c = row + cx[q];
           if (sparse_) {
             const auto r = std::equal_range(keys_.begin(), keys_.end(), c);
-            from = static_cast<std::size_t>(r.first - keys_.begin());
-            to = static_cast<std::size_t>(r.second - keys_.begin());
+            scan(at(r.first), at(r.second));
           } else {
-            from = static_cast<std::size_t>(start_[static_cast<std::size_t>(c)]);
-            to = static_cast<std::size_t>(start_[static_cast<std::size_t>(c) + 1]);
-          }
-          for (std::size_t s = from; s < to; ++s) {
-            const index_t j = sorted_[s];
-            if (j == i) continue;
-            vec3 d = xi - x_[static_cast<std::size_t>(j)];
-            img_.apply(d);
-            if (d.squaredNorm() < r2max) f(j);
+            scan(static_cast<std::size_t>(start_[static_cast<std::size_t>(c)]), static_cast<std::size_t>(start_[static_cast<std::size_t>(c) + 1]));
           }
         }
+      }
   }
   int around(long long c, int a, long long* out) const noexcept {
     int m = 0;

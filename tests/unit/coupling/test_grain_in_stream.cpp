@@ -626,7 +626,7 @@ TEST_CASE("coupling: exit steadiness - exact on a small case - its two tests fal
   // Calibration on 400 synthetic steady runs of about 200 exits (the default run's size): each
   // test is built to fail a steady flow about 5 % of the time (2 standard errors; the rate test's
   // Poisson counts are close to normal at about 50 per quarter). Expected 20 of 400, binomial
-  // standard deviation 4.4: [6, 38] is about 3 standard deviations either side, wide enough
+  // standard deviation 4.4: [6, 38] is 3.2 standard deviations below and 4.1 above, wide enough
   // for the discreteness of the counts.
   int speed_alarms = 0, rate_alarms = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
@@ -634,13 +634,15 @@ TEST_CASE("coupling: exit steadiness - exact on a small case - its two tests fal
     speed_alarms += !s.speed_steady;
     rate_alarms += !s.rate_steady;
   }
+  MESSAGE("false alarms in 400 steady runs: speed " << speed_alarms << ", rate " << rate_alarms);  // docs/coupling.md quotes them
   CHECK(speed_alarms >= 6);
   CHECK(speed_alarms <= 38);
   CHECK(rate_alarms >= 6);
   CHECK(rate_alarms <= 38);
-  // Power: exits rising linearly in rate (ramp 1) give quarter counts in the ratio 0.21875 /
-  // 0.15625 = 1.4; with 2000 exits (about 312 and 437) the difference is 4.6 standard deviations,
-  // so the test misses it about once in a million; a 5 m/s rise of the speed over the run (a
+  // Power: exits rising linearly in rate (ramp 1, cumulative (t/T)^2) put 0.3125 and 0.4375 of
+  // them in the last two quarters; with 2000 exits (about 625 and 875) the difference, 250, is 6.5
+  // standard deviations (sqrt(1500) = 39), 4.5 beyond the test's 2, so it is missed about 3 times
+  // in a million; a 5 m/s rise of the speed over the run (a
   // drift of 2.5 m/s between the halves; per half a spread of sqrt(2.5^2 + 2.5^2 / 12) = 2.6 m/s
   // over about 1000 exits, so a standard error of 0.12 m/s on the drift) is 21 of them.
   int rate_caught = 0, speed_caught = 0;

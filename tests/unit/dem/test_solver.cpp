@@ -639,6 +639,7 @@ TEST_CASE("dem: mesh wall: a tessellated tube is one smooth surface - one impact
   // most either end (the overlap here, about 1.5 um, exceeds R theta^2 / 4 = 0.39 um, so the whole
   // wedge touches twice).
   const real expected = 2 * R * std::tan(theta / 2) / (rho_t - R) / (0.75 * theta) * samples;
+  MESSAGE("merge off: " << doubled_off << " of " << samples << " strikes doubled, the wedge predicts " << expected);  // docs/dem.md quotes it
   CHECK(std::abs(doubled_off - expected) <= 2);
   {
     // A real corner of 30 degrees (the chamber wall meeting the cone) pushes twice with the
