@@ -6,8 +6,8 @@
 #                              wins) becomes its CTest label; `ctest -L` matches labels as
 #                              regular expressions, so a case in suite "validation slow" is
 #                              selected by `-L validation` and by `-L slow` (excluded from the
-#                              sanitizer run). Every test that docs/validation.md names must
-#                              carry `validation` (checked below). A file whose
+#                              sanitizer run). Every test that docs/validation.md and the pages
+#                              of docs/validation/ name must carry `validation` (checked below). A file whose
 #                              tests are all slow says so on a line "// awj-test: slow-only";
 #                              with AWJ_BUILD_SLOW_ONLY_TESTS=OFF (the sanitizer preset) it is not
 #                              even compiled (its tests would be skipped there anyway).
@@ -28,7 +28,7 @@ option(AWJ_BUILD_SLOW_ONLY_TESTS "Compile the test files marked '// awj-test: sl
 # The docs area (tests/unit/docs: every code block of docs/ compiled and run) checks that the docs
 # are true, which the Release suite shows; its code paths are the public API that the other areas
 # run under the sanitizers anyway. Off in the sanitizer preset: it is the second most costly file
-# to compile there (177 s of the 607 s ASan build, session 7) for tests that run in under 1 s.
+# to compile there (177 s of the 607 s ASan build) for tests that run in under 1 s.
 option(AWJ_BUILD_DOCS_TEST "Build the docs area (tests/unit/docs)" ON)
 # One translation unit per area (AWJ_UNITY_TESTS): the files of an area instantiate the same
 # solvers, and compiled together they do it once (the DEM area under ASan: 141 s of CPU as one
@@ -195,7 +195,8 @@ set_tests_properties("package: find_package against the installed tree" "package
                      PROPERTIES LABELS package TIMEOUT 600)
 
 # ---- the validation page's tests carry the label `validation` ----
-add_test(NAME "docs: every test docs/validation.md names carries the label validation"
-         COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/validation.md -DBUILD=${PROJECT_BINARY_DIR}
+add_test(NAME "docs: every test the validation pages name carries the label validation"
+         COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/validation.md
+                 -DPAGES=${PROJECT_SOURCE_DIR}/docs/validation -DBUILD=${PROJECT_BINARY_DIR}
                  -DCTEST=${CMAKE_CTEST_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_labels/check.cmake)
-set_tests_properties("docs: every test docs/validation.md names carries the label validation" PROPERTIES LABELS package)
+set_tests_properties("docs: every test the validation pages name carries the label validation" PROPERTIES LABELS package)

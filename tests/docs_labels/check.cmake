@@ -1,7 +1,9 @@
-# Every test that docs/validation.md names (a backticked `<area>: <name>`, where a trailing "..."
-# or an inner "<...>" shortens the name) must be a CTest test with the label `validation`, so that
-# `ctest -L validation` runs the validation page's table. -DDOC=<validation.md> -DBUILD=<build dir>
-# -DCTEST=<ctest>.
+# Every test that docs/validation.md and the pages of docs/validation/ name (a backticked
+# `<area>: <name>`, where a trailing "..." or an inner "<...>" shortens the name) must be a CTest
+# test with the label `validation`, so that `ctest -L validation` runs every case the pages
+# describe. -DDOC=<validation.md> -DPAGES=<folder of the case pages> -DBUILD=<build dir>
+# -DCTEST=<ctest>. Each page must name at least one test or an example command, and the index at
+# least ten tests.
 execute_process(COMMAND ${CTEST} -N -L validation WORKING_DIRECTORY ${BUILD}
                 OUTPUT_VARIABLE _listed RESULT_VARIABLE _rc)
 if(NOT _rc EQUAL 0)
@@ -15,6 +17,26 @@ foreach(_l ${_lines})
 endforeach()
 file(READ ${DOC} _doc)
 string(REGEX MATCHALL "`[a-z_]+: [^`]+`" _cited "${_doc}")
+list(LENGTH _cited _in_index)
+set(_pages "")
+if(DEFINED PAGES)
+  file(GLOB _pages ${PAGES}/*.md)
+  if(NOT _pages)
+    message(FATAL_ERROR "no pages in ${PAGES}")
+  endif()
+endif()
+set(_bare "")
+foreach(_page ${_pages})
+  file(READ ${_page} _text)
+  string(REGEX MATCHALL "`[a-z_]+: [^`]+`" _on_page "${_text}")
+  if(NOT _on_page AND NOT _text MATCHES "build/release/examples/")
+    string(APPEND _bare "\n  ${_page}")
+  endif()
+  list(APPEND _cited ${_on_page})
+endforeach()
+if(_bare)
+  message(FATAL_ERROR "validation pages that name no test and no example command:${_bare}")
+endif()
 list(REMOVE_DUPLICATES _cited)
 set(_missing "")
 set(_count 0)
@@ -37,10 +59,10 @@ foreach(_c ${_cited})
     string(APPEND _missing "\n  ${_c}")
   endif()
 endforeach()
-if(_count LESS 10)
-  message(FATAL_ERROR "found only ${_count} test names in ${DOC}: the check would pass by finding nothing")
+if(_in_index LESS 10)
+  message(FATAL_ERROR "found only ${_in_index} test names in ${DOC}: the check would pass by finding nothing")
 endif()
 if(_missing)
-  message(FATAL_ERROR "tests named in ${DOC} that `ctest -L validation` does not run:${_missing}")
+  message(FATAL_ERROR "tests named in ${DOC} or ${PAGES} that `ctest -L validation` does not run:${_missing}")
 endif()
-message(STATUS "all ${_count} tests named in ${DOC} carry the label validation")
+message(STATUS "all ${_count} tests named in ${DOC} and ${PAGES} carry the label validation")
