@@ -472,8 +472,8 @@ TEST_CASE("coupling: a grain reaching a coherent jet's edge at 10 m/s is turned 
   CHECK(sim2.dem().grains().template span<field::velocity<3>>()[0].z() > 100);
 
   // The nozzle's coherent jet (0.33 mm across, no spreading): a grain centred on its surface (half
-  // in) is pushed out and along, as the SPH window's penalty contact pushed it (docs/validation.md,
-  // "Two-way window, session 5": out at 72 m/s, 250 m/s along, leaving the jet at 2.3 us). The test
+  // in) is pushed out and along, as the SPH window's penalty contact pushed it (docs/validation/two-way-window.md:
+  // out at 72 m/s, 250 m/s along, leaving the jet at 2.3 us). The test
   // asserts the sign of the outcome, a fact of the force, not the SPH's numbers.
   const geometry::Nozzle nz = geometry::make_nozzle(geometry::NozzleParams{});
   coupling::nozzle_jet_params jp = coupling::nozzle_jet_params_for(nz, 600, {}, {});

@@ -158,7 +158,7 @@ struct jet_case {
 }  // namespace
 
 TEST_CASE("coupling: SPH-DEM penalty: a 600 m/s SPH jet carries a grain on its axis but turns back one arriving from the side at 10 m/s" * doctest::test_suite("validation slow")) {
-  // Why the nozzle's SPH window entrains few grains (docs/validation.md, session 5): the grains
+  // Why the nozzle's SPH window entrains few grains (docs/validation/two-way-window.md): the grains
   // reach the jet from the side inlet at about 10 m/s and only touch it.
   const dem::elastic_material garnet_m{250e9, 0.27};
   auto run = [&](const vec3& x0, const vec3& v0, double t_end, double& x_first, double& x_min) {

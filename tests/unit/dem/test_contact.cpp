@@ -17,7 +17,7 @@ constexpr real pi = 3.14159265358979323846;
 struct hertz_ref {
   real force_N, overlap_m, time_s;
 };
-// Hertz formulas of validation-data.md (Johnson 1985).
+// Hertz formulas of docs/reference-data.md (Johnson 1985).
 hertz_ref hertz(real e_star, real r_star, real m_star, real v) {
   const real d = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
   return {4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(d, 1.5), d,
@@ -72,7 +72,7 @@ TEST_SUITE("validation") {
     // Two identical frictionless elastic spheres, R = 10 mm, each at 10 m/s. Resolution: 1000 steps
     // per contact. Velocity Verlet is second order: with the step T/1000 the sampled peak misses the
     // true one by ~(pi/1000)^2 relative, and the duration (interpolated in the gap) by less; 1 % is
-    // the tolerance the benchmark (and validation-data.md, 3 digits) asks for.
+    // the tolerance the benchmark (and docs/reference-data.md, 3 digits) asks for.
     struct mat {
       const char* name;
       real E, nu, rho, F_kN, d_um, T_us;

@@ -143,7 +143,7 @@ TEST_CASE("docs: every code block of docs and README is cut from a compiled file
       CHECK((b.marked || exempt));
       code += b.marked;
     }
-  CHECK(code >= 10);  // the C++ and CMake snippets of the docs (13 when this was written)
+  CHECK(code >= 10);  // at least the C++ and CMake snippets the docs hold today
 }
 
 TEST_CASE("docs: the snippet check accepts a block indented as a whole and refuses a re-indented line") {

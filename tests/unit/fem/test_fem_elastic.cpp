@@ -8,7 +8,7 @@ using namespace awj;
 using namespace awj::fem;
 
 namespace {
-// Steel of validation-data.md: E 210 GPa, Poisson 0.30, 7850 kg/m3.
+// Steel of docs/reference-data.md: E 210 GPa, Poisson 0.30, 7850 kg/m3.
 constexpr real E = 210e9, nu = 0.30, rho0 = 7850;
 using ElasticSolver = Solver<LinearElastic, LinearBulk, FlanaganBelytschkoViscous>;
 
@@ -62,7 +62,7 @@ TEST_SUITE("validation") {
     // 10 us = 52 mm of bar wavelength, 26 times the bar width: the Pochhammer-Chree correction
     // (~ nu^2 pi^2 (a / lambda)^2 relative) is below 1e-3, and central-difference dispersion of a
     // wave 52 elements long is below 1e-3 too; what is left of the 1 % is the front-midpoint
-    // timing (interpolated between steps). Expected 5172 m/s (validation-data.md).
+    // timing (interpolated between steps). Expected 5172 m/s (docs/reference-data.md).
     const real L = 0.2;
     auto s = make_bar(L, 200, 2e-3, 2);
     const real c_bar = std::sqrt(E / rho0);
@@ -94,7 +94,7 @@ TEST_CASE("fem: kinetic plus internal plus hourglass energy is conserved in an e
   // control (conservative). What is left is the central-difference error of the energy balance
   // (kinetic energy at t^n from the mean of the two half-step velocities), of relative size
   // (omega dt)^2 / 4 for a mode of frequency omega: the fundamental has omega = pi c_bar / L =
-  // 8.1e5 rad/s, dt = 1.4e-7 s (1.5e-7 with the session-2 face-length bound), so about 0.4 %, and the Poisson coupling excites some higher
+  // 8.1e5 rad/s, dt = 1.4e-7 s (1.5e-7 with the face-length bound), so about 0.4 %, and the Poisson coupling excites some higher
   // modes. Stated bound: 1 % of the initial kinetic energy, over 3000 steps (about 12 periods);
   // a missing or spurious force term (or energy term) shows up as a secular drift far above it.
   solver_options opt;

@@ -12,7 +12,7 @@ using namespace awj::fem;
 
 namespace {
 JohnsonCook1983::parameters jc_4340(real chi) {
-  JohnsonCook1983::parameters p;  // 4340 of validation-data.md (Johnson & Cook 1983)
+  JohnsonCook1983::parameters p;  // 4340 of docs/reference-data.md (Johnson & Cook 1983)
   p.E_Pa = 200e9;
   p.poisson = 0.29;
   p.A_Pa = 792e6;
@@ -225,7 +225,7 @@ TEST_CASE("fem: the Johnson-Cook flow stress of the header is eq. (1) of Johnson
 }
 
 TEST_CASE("fem: Mie-Gruneisen EOS: linear acoustic limit, continuity at mu = 0, energy term") {
-  // steel of validation-data.md: c0 4569, s 1.49, gamma0 2.17
+  // steel of docs/reference-data.md: c0 4569, s 1.49, gamma0 2.17
   MieGruneisen eos(7850, 4569, 1.49, 2.17);
   const real k = 7850 * 4569.0 * 4569.0;
   // small compression: p = rho0 c0^2 mu (1 + O(mu))

@@ -13,12 +13,12 @@ TEST_SUITE("validation") {
   // suite "validation slow": the label matches both -L validation and -LE slow
   TEST_CASE("fem: Taylor bar 4340 at 208 m/s: final length within 2 % and foot diameter within 5 % of the measurement" *
             doctest::test_suite("validation slow")) {
-    // validation-data.md: L0 25.4 mm, D0 7.62 mm, 208 m/s on a rigid anvil: L/L0 = 0.885, foot
+    // docs/reference-data.md: L0 25.4 mm, D0 7.62 mm, 208 m/s on a rigid anvil: L/L0 = 0.885, foot
     // 11.1 mm (Johnson & Cook 1983). Quarter bar (exact symmetry of the axisymmetric problem),
     // frictionless rigid wall, Johnson-Cook 4340 with adiabatic heating, linear bulk response.
     // Mesh: the default taylor_bar_case (6 x 6 inner square + 5 radial outer layers per quarter
     // section, 60 axial layers graded 2:1 toward the impact end: 5760 hexahedra, smallest
-    // element 0.29 mm axially, 0.35 mm across). Tolerances are the issue's: the measurement
+    // element 0.29 mm axially, 0.35 mm across). Tolerances: the measurement
     // scatter of Taylor tests is a few percent.
     taylor_bar_case c;
     const auto r = run_taylor_bar(c);

@@ -156,7 +156,7 @@ TEST_CASE("geometry: nozzle every wall face has the fluid behind it and the wall
 
 TEST_CASE("geometry: nozzle enclosed volume converges to the exact volume - within 1 % at fine resolution" * doctest::test_suite("validation")) {
   // The mesh inscribes polygons in circles, so its volume is low by about (2 pi / N)^2 / 6
-  // (1.6e-3 at N = 64, 4e-4 at N = 128). Asserted: within 1 % at N = 128 (the issue's criterion),
+  // (1.6e-3 at N = 64, 4e-4 at N = 128). Asserted: within 1 % at N = 128 (the acceptance criterion),
   // and second-order convergence (doubling N cuts the error by more than 3).
   const exact ex(NozzleParams{});
   double err[2];

@@ -5,7 +5,7 @@
 
 using namespace awj;
 
-// validation-data.md, "Jet speed from pressure": ideal (Cv = 1) speeds with rho0 = 998.2,
+// docs/reference-data.md, "Jet speed from pressure": ideal (Cv = 1) speeds with rho0 = 998.2,
 // c0 = 1480, n = 7. The table is rounded to 1 m/s, so we check within 1 m/s.
 TEST_CASE("models: jet speed table reproduced to 1 m/s (Bernoulli and compressible Tait)" * doctest::test_suite("validation")) {
   CHECK(std::abs(models::bernoulli_speed_m_s(units::MPa(200)) - 633.0) <= 1.0);

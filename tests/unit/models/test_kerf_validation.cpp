@@ -20,17 +20,17 @@ models::kerf_case_result cut(double MPa, double kg_min, double mm_min = 80, doub
 
 TEST_SUITE("validation") {
   TEST_CASE("models: the stored kerf calibration reproduces the base-point depth") {
-    // kerf_calibration.hpp: beta was bisected to 1e-4 relative so that the base point cuts the
+    // kerf_calibration.hpp: beta is bisected to 1e-4 relative so that the base point cuts the
     // study's 19.198 mm; the depth moves by ~0.1 mm per 10 % of beta, so 1e-3 relative on the
     // depth checks that the stored constant and today's model still agree.
     const auto r = cut(360, 0.18);
     CHECK(units::to_mm(r.kerf.max_depth_m) == doctest::Approx(models::kerf_calibration_depth_mm).epsilon(1e-3));
   }
 
-  // awj-study.md gives each series' end points only; we compare those four cuts (no
-  // interpolation). Tolerances: the Done-means of issue 9, the study's own error against its
+  // The study (docs/reference-study.md) gives each series' end points only; we compare those four cuts (no
+  // interpolation). Tolerances: the study's own error against its
   // experiments: 20 % on depth and 30 % on top width. Only the base point's depth (360 MPa,
-  // 0.18 kg/min) was calibrated (one constant, beta); the other three depths and all four widths
+  // 0.18 kg/min) is calibrated (one constant, beta); the other three depths and all four widths
   // are predictions.
   struct study_point {
     double MPa, kg_min, depth_mm, width_mm;

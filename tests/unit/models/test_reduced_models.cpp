@@ -96,7 +96,7 @@ TEST_CASE("models: grain ODE rejects bad input by name") {
 }
 
 TEST_CASE("models: Momber force gives the study's stagnation pressure and the Yanaida radius is linear" * doctest::test_suite("validation")) {
-  // awj-study.md: with v = 600 m/s, F / (pi d^2 / 4) = rho v^2 / 2 = 179.676 MPa (rho 998.2).
+  // docs/reference-study.md: with v = 600 m/s, F / (pi d^2 / 4) = rho v^2 / 2 = 179.676 MPa (rho 998.2).
   const double d = units::mm(1.02);
   const double F = models::momber_impact_force_N(998.2, d, 600.0);
   CHECK(F / (units::pi * d * d / 4.0) == doctest::Approx(179.676e6).epsilon(1e-6));

@@ -97,7 +97,7 @@ TEST_CASE("sph: the detector reports a particle pushed inside a wall") {
   CHECK_THROWS_WITH_AS(t.sim.step(), doctest::Contains("depth inside a wall"), awj::instability_error);
 }
 
-// sanitizer_long: 3.6 s in Release, 47 s under ASan (session 7), the longest test there; its wall
+// sanitizer_long: 3.6 s in Release, 47 s under ASan, the longest test there; its wall
 // and gravity paths run under ASan in the dam-break diffusion and wall-detector tests.
 TEST_CASE("sph: hydrostatic tank at the real sound speed holds rho g (H - z) and stays still" * doctest::test_suite("validation sanitizer_long")) {
   Tank t(20);
@@ -119,7 +119,7 @@ TEST_CASE("sph: hydrostatic tank at the real sound speed holds rho g (H - z) and
   }
   CHECK(counted > 100);
   MESSAGE("max |p - rho g (H - z)| / (rho g H) = " << err / pH << ", max |v| / sqrt(g H) = " << vmax / std::sqrt(g * Tank::H));
-  // the issue's bound: 1 % of rho g H away from the walls
+  // the bound: 1 % of rho g H away from the walls
   CHECK(err < 0.01 * pH);
   // spurious currents: the pressure error (1 %) drives at most a comparable fraction of the
   // free-fall speed; require below 1 % of sqrt(g H)
@@ -173,7 +173,7 @@ TEST_CASE("sph: free jet - 0.33 mm at 600 m/s for 20 us: mass balance to round-o
 
 namespace {
 // Poiseuille flow started from rest (Morris, Fox & Zhu 1997, section 4.1): channel width d,
-// body force f, viscosity nu; the analytic series from docs/validation data.
+// body force f, viscosity nu; the analytic series of docs/reference-data.md.
 real poiseuille_exact(real y, real t, real d, real f, real nu) {
   real u = f / (2 * nu) * y * (d - y);
   for (int n = 0; n < 200; ++n) {

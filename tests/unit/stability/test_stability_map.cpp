@@ -172,8 +172,8 @@ TEST_CASE("stability: FEM a step above the transit limit raises instability_erro
   }
 }
 
-TEST_CASE("stability: FEM a bar one element thick runs at the default step and blows up at the old face-length step") {
-  // the map's finding of session 2: with one 1 mm element across (free lateral faces) the
+TEST_CASE("stability: FEM a bar one element thick runs at the default step and blows up at the face-length step") {
+  // the map's finding: with one 1 mm element across (free lateral faces) the
   // central difference is unstable above 0.733 of the face-length transit limit V / A_max / c_p,
   // because the free element's highest mode, the uniform dilatation, has w = 2 c_p / h
   // sqrt((1 + nu) / (1 - nu)). The default bound (element_eigenvalue, solver.hpp) is exact for it
@@ -181,9 +181,9 @@ TEST_CASE("stability: FEM a bar one element thick runs at the default step and b
   // The drift of KE + IE + HG is the central difference's measure error, (omega dt)^2 / 4 of the
   // energy in each mode: 0.81 for modes at 0.9 of the limit, which the Poisson coupling of the
   // axial mode feeds with a few % on the one-element section; stated bound 5 %, the energy-balance
-  // check's default (a blow-up grows without bound: 2.4e5-fold in the case below). At 0.9 of the old
-  // face-length limit the same bar blows up and a detector must stop it (since this session the
-  // energy balance fires first; before, the negative Jacobian did), never a NaN.
+  // check's default (a blow-up grows without bound: 2.4e5-fold in the case below). At 0.9 of the
+  // face-length limit the same bar blows up and a detector must stop it (the energy
+  // balance fires first, or the negative Jacobian), never a NaN.
   real d1 = 1, d2 = 1;
   CHECK(run_bar(vibrating_bar(1), 0.9, &d1) == "none");
   CHECK(run_bar(vibrating_bar(2), 0.9, &d2) == "none");
@@ -197,7 +197,7 @@ TEST_CASE("stability: FEM a bar one element thick runs at the default step and b
 }
 
 TEST_CASE("stability: FEM the energy-balance check stops the blow-up at exactly the face-length limit that no other detector saw") {
-  // the map's blind spot of session 2: 2 x 2 elements across, f = 1.0 of the face-length limit
+  // the face-length bound's blind spot: 2 x 2 elements across, f = 1.0 of the face-length limit
   // (0.5 mm / c_p, above this section's true limit of about 0.95 of it): the energy grew
   // 2.4e5-fold in 2000 steps with no inverted element and no NaN. The energy balance must stop it
   // (5 % of the energy put in); at 0.9 of the same limit (energy within 0.8 % in the map) it runs.
