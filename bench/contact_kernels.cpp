@@ -1,8 +1,8 @@
-// DEM contact kernels on the bed of issue 5: a periodic fcc lattice of 30 x 30 x 30 unit cells
+// DEM contact kernels on the benchmark bed: a periodic fcc lattice of 30 x 30 x 30 unit cells
 // (108 000 spheres), d = 1 mm, nearest-neighbour distance 0.99 d (12 contacts per sphere),
 // E = 1e7 Pa, Poisson 0.3, restitution 0.5, friction 0.5, density 4000 kg/m3, random initial
-// velocities (normal, 0.01 m/s per component), step 1e-6 s, skin 1e-4 m (as the peers' input
-// files in /work/shared/peers/dem).
+// velocities (normal, 0.01 m/s per component), step 1e-6 s, skin 1e-4 m (the same bed as the
+// LAMMPS and LIGGGHTS runs of docs/performance.md).
 //   contacts_*  : the force evaluation alone (Solver::compute_forces); counter contacts_per_second
 //                 counts physical contacts (pairs); each is evaluated from both sides (full lists),
 //                 contact_evaluations_per_second counts those.

@@ -12,7 +12,7 @@ using namespace awj;
 using namespace awj::fem;
 
 JohnsonCook1983::parameters c45() {
-  JohnsonCook1983::parameters p;  // C45 of validation-data.md (Jaspers & Dautzenberg 2002)
+  JohnsonCook1983::parameters p;  // C45 of docs/reference-data.md (Jaspers & Dautzenberg 2002)
   p.E_Pa = 210e9;
   p.poisson = 0.30;
   p.A_Pa = 553.1e6;

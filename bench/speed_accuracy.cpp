@@ -57,7 +57,7 @@ void hertz_case(io::csv_table& out, const char* model, Law law, const std::vecto
   const double R = 0.1, v0 = 0.2, rho = 2699;
   const double m = 4.0 / 3.0 * units::pi * R * R * R * rho;
   const double Es = 70e9 / (1 - 0.3 * 0.3);
-  const double tc_hertz = 2.868 * std::pow(m * m / (R * Es * Es * v0), 0.2);  // validation-data.md
+  const double tc_hertz = 2.868 * std::pow(m * m / (R * Es * Es * v0), 0.2);  // docs/reference-data.md
   for (int n : steps_per_contact) {
     double tc = 0;
     long long steps = 0;
@@ -109,7 +109,7 @@ int main(int argc, char** argv) try {
   const dem::elastic_material al{70e9, 0.3};
   hertz_case(t, "HertzMindlin", dem::HertzMindlin(al, dem::elastic_material::rigid(), 1.0, 0.0), spc, quick ? 1 : 3);
   // linear spring with the Hertz secant stiffness at the peak (F_max / overlap_max = 11.37 kN /
-  // 49.7 um, validation-data.md): its contact time differs from Hertz by its model error
+  // 49.7 um, docs/reference-data.md): its contact time differs from Hertz by its model error
   hertz_case(t, "LinearSpringDashpot (secant k)", dem::LinearSpringDashpot(11.37e3 / 49.7e-6, 0.8 * 11.37e3 / 49.7e-6, 1.0, 0.0), spc,
              quick ? 1 : 3);
   std::fprintf(stderr, "[speed_accuracy] hertz_impact done\n");

@@ -63,7 +63,7 @@ int main(int argc, char** argv) try {
   const auto speeds = parse(speeds_s, "--speeds");
   const auto angles = parse(angles_s, "--angles-deg");
 
-  // C45 of validation-data.md: Johnson-Cook (Jaspers & Dautzenberg 2002), density 7850,
+  // C45 of docs/reference-data.md: Johnson-Cook (Jaspers & Dautzenberg 2002), density 7850,
   // E 210 GPa, Poisson 0.30, c_p 486; steel Mie-Gruneisen c0 4569, s 1.49, gamma0 2.17.
   JohnsonCook1983::parameters jc;
   jc.E_Pa = 210e9;

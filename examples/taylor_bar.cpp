@@ -1,5 +1,5 @@
 // examples/taylor_bar: Taylor impact of a round bar on a rigid wall (quarter bar, Johnson-Cook).
-// Defaults: 4340 steel, 25.4 x 7.62 mm at 208 m/s (validation-data.md: measured final length
+// Defaults: 4340 steel, 25.4 x 7.62 mm at 208 m/s (docs/reference-data.md: measured final length
 // ratio 0.885, foot diameter 11.1 mm). Any metal with published Johnson-Cook data:
 //   taylor_bar --length-mm 25.4 --diameter-mm 7.62 --speed-m-s 208 --density-kg-m3 7830
 //     --E-GPa 200 --nu 0.29 --jc-A-MPa 792 --jc-B-MPa 510 --jc-n 0.26 --jc-C 0.014 --jc-m 1.03

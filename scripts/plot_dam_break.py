@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Chart of examples/dam_break: surge front Z = front / a against T = t sqrt(2 g / a), with the
-Martin & Moyce (1952) measurements (validation-data.md).
+Martin & Moyce (1952) measurements (docs/reference-data.md).
 usage: plot_dam_break.py OUTDIR  (reads OUTDIR/front.csv, writes OUTDIR/front.png)"""
 import csv, os, sys
 import matplotlib

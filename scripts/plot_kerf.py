@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Charts of the kerf sweep: depth and top width against each swept parameter, with the
-reference study's whole-stage values marked where it gives them (awj-study.md, end points of the
+reference study's whole-stage values marked where it gives them (docs/reference-study.md, end points of the
 abrasive-flow and pressure series). Usage: plot_kerf.py OUT_DIR (reads OUT_DIR/kerf_sweep.csv,
 writes OUT_DIR/kerf_<sweep>.png and OUT_DIR/kerf_profiles.png)."""
 import csv

@@ -9,7 +9,7 @@
 //             walls, penalty coupling: the example's defaults since session 3) of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
 //             two-way defaults); at SPH spacings of 80 um (4 particles across the 0.33 mm jet) and
 //             55 um (6 across, the example's default; full run only)
-// Errors: grain exit speed against the study's part-a grains (542 m/s, awj-study.md) and against
+// Errors: grain exit speed against the study's part-a grains (542 m/s, docs/reference-study.md) and against
 // the finest one-way run; water exit speed against the study's 580 m/s. The one-way rung's water
 // is the ODE's (a prescribed field), so its water error equals the reduced model's by design; the
 // two-way rung's exit water is the ODE's too (downstream of the window), so its own water error is
@@ -83,7 +83,7 @@ nozzle_run run(const std::string& fidelity, int segments, double end_us, const s
 }  // namespace
 
 void nozzle_mixing_case(awj::io::csv_table& t, bool quick, const std::string& scratch) {
-  const double study_grain = 542, study_water = 580;  // awj-study.md: part-a grains, water at the exit
+  const double study_grain = 542, study_water = 580;  // docs/reference-study.md: part-a grains, water at the exit
   struct row {
     std::string model, res;
     double wall;

@@ -65,7 +65,7 @@ dam_result dam_break(int per_a) {
       if (kd[i] == static_cast<std::uint8_t>(kind::fluid)) xf = std::max(xf, x[i][0] + 0.5 * s.dx_m);
     return xf / a;
   };
-  // validation-data.md (Martin & Moyce 1952 via PySPH's db_exp_data.py); the later points lie
+  // docs/reference-data.md (Martin & Moyce 1952 via PySPH's db_exp_data.py); the later points lie
   // beyond the 5a channel
   const double T_meas[] = {0.832, 1.997, 3.345}, Z_meas[] = {1.217, 2.292, 4.134};
   dam_result r;
@@ -84,7 +84,7 @@ dam_result dam_break(int per_a) {
   return r;
 }
 
-// Poiseuille start-up flow (Morris, Fox & Zhu 1997): the analytic series of validation-data.md
+// Poiseuille start-up flow (Morris, Fox & Zhu 1997): the analytic series of docs/reference-data.md
 real poiseuille_exact(real y, real t, real d, real f, real nu) {
   real u = f / (2 * nu) * y * (d - y);
   for (int n = 0; n < 200; ++n) {

@@ -53,7 +53,7 @@ struct nozzle_case {
 namespace nozzle_detail {
 using namespace awj;
 
-// Garnet, mesh 80 (validation-data.md: about 0.18 mm, 4100 kg/m3, E about 250 GPa, Poisson 0.27),
+// Garnet, mesh 80 (docs/reference-data.md: about 0.18 mm, 4100 kg/m3, E about 250 GPa, Poisson 0.27),
 // sieve range 150-212 um with a normal law of mean 180 um, sd 20 um (our choice of spread).
 inline constexpr double garnet_density_kg_m3 = 4100;
 inline dem::size_distribution garnet_sizes() { return dem::size_distribution::normal(150e-6, 212e-6, 180e-6, 20e-6); }
@@ -150,7 +150,7 @@ struct jet_inputs {
   double speed_m_s, water_kg_s;
 };
 inline jet_inputs jet(const nozzle_case& c, const geometry::NozzleParams& np) {
-  const double Cd = 0.7;  // discharge coefficient of a sapphire orifice (validation-data.md: 0.6-0.75)
+  const double Cd = 0.7;  // discharge coefficient of a sapphire orifice (docs/reference-data.md: 0.6-0.75)
   jet_inputs j{};
   if (c.pressure_MPa > 0) {
     j.speed_m_s = models::compressible_speed_m_s(units::MPa(c.pressure_MPa), {}, c.Cv);

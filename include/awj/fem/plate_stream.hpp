@@ -1,6 +1,6 @@
 // awj/fem/plate_stream.hpp: the workpiece of the reference study under a stream of grains.
 //
-// The plate of the study (awj-study.md): C45, 10 x 10 x 2 mm, Johnson-Cook plasticity with a
+// The plate of the study (docs/reference-study.md): C45, 10 x 10 x 2 mm, Johnson-Cook plasticity with a
 // Mie-Gruneisen EOS, non-reflecting sides (here also the bottom: the study's plate is a piece of a
 // 20 mm slab). Grains (mesh-80 garnet, rigid spheres, 180 um, 4100 kg/m3) arrive normal to the
 // top face at the jet's abrasive mass flow: one grain every m_grain / mdot seconds, each at a
@@ -57,7 +57,7 @@ struct plate_stream_case {
   std::uint64_t seed = 1;
   JohnsonCook1983::parameters jc = c45();
 
-  /// C45 of validation-data.md: Jaspers & Dautzenberg 2002 Johnson-Cook, E 210 GPa, nu 0.30, c_p 486.
+  /// C45 of docs/reference-data.md: Jaspers & Dautzenberg 2002 Johnson-Cook, E 210 GPa, nu 0.30, c_p 486.
   static JohnsonCook1983::parameters c45() {
     JohnsonCook1983::parameters p;
     p.E_Pa = 210e9;
@@ -139,7 +139,7 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
   opt.hourglass_energy_limit = c.hourglass_limit;
   opt.hourglass_kinetic_limit = c.hourglass_kinetic_limit;
   using plate_solver = Solver<JohnsonCook1983, MieGruneisen, FlanaganBelytschkoStiffness, JohnsonCookDamage1985>;
-  // Mie-Gruneisen steel of validation-data.md (c0 4569, s 1.49, gamma0 2.17), density 7850
+  // Mie-Gruneisen steel of docs/reference-data.md (c0 4569, s 1.49, gamma0 2.17), density 7850
   plate_solver s(std::move(mesh), JohnsonCook1983(c.jc), MieGruneisen(7850, 4569, 1.49, 2.17), FlanaganBelytschkoStiffness(0.05),
                  JohnsonCookDamage1985(JohnsonCookDamage1985::steel_1045()), opt);
   s.non_reflecting_faces([](const vec3&, const vec3& n) { return n.z() < 0.5; });  // sides and bottom

@@ -22,7 +22,7 @@ namespace awj::fem {
 
 struct taylor_bar_case {
   real length_m = 25.4e-3, diameter_m = 7.62e-3, speed_m_s = 208.0, density_kg_m3 = 7830.0;
-  JohnsonCook1983::parameters jc{};  // defaults: 4340 of validation-data.md
+  JohnsonCook1983::parameters jc{};  // defaults: 4340 of docs/reference-data.md
   // mesh of the quarter bar: n_r x n_r inner square, n_o radial outer layers, nz axial layers
   // graded toward the impact end by axial_grading (largest / smallest element length)
   index_t n_r = 6, n_o = 5, nz = 60;

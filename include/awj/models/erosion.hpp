@@ -20,7 +20,7 @@
 //     Q_d = m (v sin a - K)^2 / (2 eps)   for v sin a > K, else 0
 //   with K the elastic-limit threshold speed and eps the deformation wear factor (J/m^3).
 // Defaults (C45 steel): p = A + B = 553.1 + 600.8 MPa, the Johnson-Cook flow stress at unit
-// plastic strain (Jaspers & Dautzenberg 2002, validation-data.md); eps = p, the choice of
+// plastic strain (Jaspers & Dautzenberg 2002, docs/reference-data.md); eps = p, the choice of
 // Hashish's AWJ deformation-wear model (Hashish 1989, "A model for abrasive-waterjet (AWJ)
 // machining", J. Eng. Mater. Technol. 111, 154-162: specific deformation energy = flow stress);
 // K = 0 (for steel K is a few m/s, negligible against 700 m/s grains). The alternative

@@ -2,7 +2,7 @@
 //
 // What:   beta, the grain speed lost per metre of kerf depth (LinearSpeedLoss, kerf.hpp), 1/s.
 // Where:  the base point of the reference study, 360 MPa, 0.18 kg/min, 80 mm/min, 3 mm standoff,
-//         whose whole-stage depth of cut is 19.198 mm (awj-study.md, "Results to reproduce",
+//         whose whole-stage depth of cut is 19.198 mm (docs/reference-study.md, "Results to reproduce",
 //         end point of the abrasive-flow series). Nothing else is fitted: every other point of
 //         the sweeps (and the top width everywhere) is predicted.
 // Model:  run_kerf_case defaults: FinnieBitter (eps = p) with repeated impacts

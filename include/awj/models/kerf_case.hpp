@@ -39,7 +39,7 @@ struct kerf_process {
   double orifice_diameter_m = units::mm(0.33);
   double tube_diameter_m = units::mm(1.02);
   double tube_length_m = units::mm(76.2);
-  // coefficients (validation-data.md: Cv 0.9-0.98, Cd 0.6-0.75; we take mid-range values)
+  // coefficients (docs/reference-data.md: Cv 0.9-0.98, Cd 0.6-0.75; we take mid-range values)
   double velocity_coefficient = 0.95;
   double discharge_coefficient = 0.7;
   // abrasive: garnet mesh 80
