@@ -55,7 +55,7 @@ if(AWJ_BUILD_TESTS)
     set_tests_properties("example: nozzle_mixing --quick --fidelity two-way writes its summary and prints no nan"
                          PROPERTIES LABELS "example;slow" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1 FAIL_REGULAR_EXPRESSION "[^a-z]nan[^a-z]")
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
-    # them writes the same outputs (issue 11; docs/reliability.md). 120 us of the quick case with
+    # them writes the same outputs (docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts and wear happen in both halves.
     awj_restart_smoke("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
                       nozzle_mixing nozzle_restart 13333 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")

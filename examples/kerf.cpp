@@ -21,7 +21,7 @@ int main(int argc, char** argv) try {
   p.velocity_coefficient = args.number("--Cv", p.velocity_coefficient, "orifice velocity coefficient", 0.5, 1.0);
   p.discharge_coefficient = args.number("--Cd", p.discharge_coefficient, "orifice discharge coefficient", 0.3, 1.0);
   p.spreading_coefficient = args.number("--spreading", p.spreading_coefficient, "Yanaida spreading coefficient C", 0.0, 0.5);
-  p.repeated_impacts = !args.flag("--single-impact", "one impact per grain (the first session's model) instead of repeated impacts");
+  p.repeated_impacts = !args.flag("--single-impact", "one impact per grain instead of repeated impacts");
   p.beta_per_s = args.number("--beta-per-s", p.beta_per_s, "speed loss with depth (calibrated at the base point)", 1.0, 1e8);
   const double cell_um = args.number("--cell-um", 10.0, "height-field node spacing", 1.0, 100.0);
   const std::string out = args.text("--out", "out/kerf", "output folder");

@@ -6,7 +6,7 @@
 //             resolutions (nodes around the axis) and simulated times (how many grains leave)
 //   two-way : the example's --fidelity two-way (two_way.hpp): one-way spin-up 400 us, then an
 //             SPH-DEM window (SPH water from the orifice exit to 3 mm into the tube, cone and tube
-//             walls, penalty coupling: the example's defaults since session 3) of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
+//             walls, penalty coupling: the example's defaults) of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
 //             two-way defaults); at SPH spacings of 80 um (4 particles across the 0.33 mm jet) and
 //             55 um (6 across, the example's default; full run only)
 // Errors: grain exit speed against the study's part-a grains (542 m/s, docs/reference-study.md) and against
@@ -55,7 +55,7 @@ nozzle_run run(const std::string& fidelity, int segments, double end_us, const s
   c.inject_at = "junction";
   c.feed_speed_m_s = w.feed_speed_m_s;
   c.end_us = end_us;
-  c.stats_from_fraction = 0;  // every exit: these short runs (grains fed at the junction) chart the rungs' cost, as before session 10
+  c.stats_from_fraction = 0;  // every exit: these short runs (grains fed at the junction) chart the rungs' cost
   c.dx_um = w.dx_um;
   c.spinup_us = w.spinup_us;
   c.two_way_us = w.two_way_us;

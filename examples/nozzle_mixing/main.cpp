@@ -54,10 +54,10 @@ int main(int argc, char** argv) try {
   c.tube_water = args.text("--tube-water", "spray", "DEM rungs: the prescribed water in the focusing tube fills the bore, only the jet's radius (still air around it), or the bore as a spray at the jet's mass flow",
                            {"filled", "jet", "spray"});
   c.surface_drag = args.text("--surface-drag", "on",
-                             "DEM rungs: on: the drag spread over each grain's surface, so the water's variation across a grain pushes it sideways (a top-hat jet's edge turns grains back); off: the drag law on the grain's centre (sessions 1-7)",
+                             "DEM rungs: on: the drag spread over each grain's surface, so the water's variation across a grain pushes it sideways (a top-hat jet's edge turns grains back); off: the drag law on the grain's centre",
                              {"on", "off"}) == "on";
   c.jet_profile = args.text("--jet-profile", "gaussian",
-                            "DEM rungs: the chamber's jet is a Gaussian spray of the spreading angle carrying the jet's mass flow, or solid water out to its spreading radius (top-hat, sessions 1-7)",
+                            "DEM rungs: the chamber's jet is a Gaussian spray of the spreading angle carrying the jet's mass flow, or solid water out to its spreading radius (top-hat)",
                             {"gaussian", "top-hat"});
   c.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, "random seed of the injector", 0, 1LL << 62));
   c.frames = static_cast<int>(args.integer("--frames", 20, "VTK frames over the run (0: none)", 0, 10000));

@@ -31,7 +31,7 @@ struct nozzle_case {
   double stats_from_fraction = 0.5;  ///< one-way: the exit statistics count the exits from this fraction of the simulated time on
   double jet_spreading_deg = 2.0;    ///< half-angle of the prescribed free jet (coupling::nozzle_jet_params)
   bool surface_drag = true;          ///< DEM rungs: the drag spread over each grain's surface (coupling::prescribed_drag_options::surface_drag); false: the centre's sample
-  std::string jet_profile = "gaussian";  ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat", sessions 1-7)
+  std::string jet_profile = "gaussian";  ///< DEM rungs: the chamber's jet, a Gaussian spray carrying its mass flow ("gaussian") or solid water out to its spreading radius ("top-hat")
   std::string tube_water = "spray";  ///< the prescribed water in the focusing tube: "filled" (the bore), "jet" (the jet's radius) or "spray" (the bore at the jet's mass flow)
   int segments = 48, frames = 20;
   std::uint64_t seed = 1;
@@ -252,7 +252,7 @@ inline std::string class_difference_text(const coupling::class_speed_comparison&
 /// summary.json's tube_strikes_by_class: for the exited grains of each class, their strikes on the
 /// focusing tube's wall (counted impacts of the tracker's log, region tube) per grain, the mean
 /// normal speed and angle of those strikes, and the share of grains that struck it at all. How the
-/// classes meet the tube (docs/validation.md, "The tube's facets, session 9").
+/// classes meet the tube (docs/validation/nozzle-mixing.md).
 inline void tube_strikes_by_class(io::json_object& s, const std::vector<coupling::grain_exit>& exits,
                                   const std::vector<coupling::logged_impact>& log) {
   std::vector<coupling::grain_class> cls_of;  // by grain id; unknown: not an exited grain
@@ -299,8 +299,8 @@ inline constexpr double wear_band_m = 0.5e-3;
 /// shorter), so the first contact is still on when its twin starts; distance: the smallest grain
 /// radius (75 um), against R theta = 12 um across the tube's facets. A genuine second impact (a
 /// bounce) comes back after a flight, about 1 us or more later. Since dem::MeshWall merges touches
-/// within 20 degrees of each other (session 9), the facets of the chamber, cone and tube no longer
-/// make such twins; the rule stays for the real corners (the 30-degree chamber/cone corner, the
+/// within 20 degrees of each other, the facets of the chamber, cone and tube make no such
+/// twins; the rule stays for the real corners (the 30-degree chamber/cone corner, the
 /// side inlet's rim), where a grain pressed into the corner touches two faces.
 inline void same_impact_rule(coupling::nozzle_tracker_params& tp, const dem::injector_options& io) {
   const dem::HertzMindlin gw(garnet, tungsten_carbide, 0.5, 0.3);

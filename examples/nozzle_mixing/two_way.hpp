@@ -253,8 +253,8 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // 600 m/s impact on a rigid body compresses Tait water (n = 7, c0 = 1480 m/s) to 1.29 rho0
   // (Rankine-Hugoniot: rho0 u^2 eta / (eta - 1) = B (eta^7 - 1) with B = rho0 c0^2 / 7; real
   // water's Hugoniot, Us = c0 + 1.79 u, gives 1.31). The default band's 1.3 is that physical
-  // compression, and the session-4 window (a steady grain stream in the jet) stopped on it at
-  // 1.3004 rho0, 62 us in. 1.5 is the compression of an impact at 1290 m/s, twice the jet speed,
+  // compression: a window with a steady grain stream in the jet stops on it at 1.3004 rho0,
+  // 62 us in. 1.5 is the compression of an impact at 1290 m/s, twice the jet speed,
   // which nothing in the nozzle reaches: it still stops a run whose water is crushed unphysically.
   st.density_ratio_max = 1.5;
   // Tait at the real c0, with cavitation: the chamber is at atmospheric pressure and water's
@@ -400,7 +400,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   gB.set_max_substeps(o.substeps);
   // the marker and the tracker test "in the water" on the SPH search after each step: it is
   // current then (the symplectic step indexes the particles after its drift and in/outflow, and
-  // nothing moves the water between steps), so the session-3 marker's extra rebuild is gone
+  // nothing moves the water between steps), so the marker needs no extra rebuild
   simA.template coupling<3>().begin_stage(stage_window, 0, true);
   Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange),
                   std::move(simA.template coupling<3>()), std::move(simA.template coupling<2>()),

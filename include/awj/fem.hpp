@@ -1,4 +1,4 @@
-// awj/fem.hpp: the explicit FEM solid module (issue 8): hexahedral meshes, constitutive models,
+// awj/fem.hpp: the explicit FEM solid module: hexahedral meshes, constitutive models,
 // equations of state, damage, hourglass control and the solver. See docs/fem.md.
 #pragma once
 #include "fem/element.hpp"

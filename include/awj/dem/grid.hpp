@@ -63,8 +63,8 @@ class PeriodicGrid {
   /// Cells at the cut-off. A dense table of cells when there are at most 4 n + 64 of them (beds,
   /// periodic boxes); otherwise (a few hundred grains spread along a 90 mm nozzle) the grains
   /// sorted by cell key, each cell found by binary search: O(n log n) per build whatever the
-  /// scene's extent. Before session 9 a sparse scene grew the cells until the dense table fitted,
-  /// so a grain visited 27 cells of about a millimetre, most of the scene's grains.
+  /// scene's extent. (Growing the cells until a dense table fits would make a grain visit 27 cells
+  /// of about a millimetre, most of the scene's grains.)
   void build(std::span<const vec3> x, real cell_size_m, const periodic_box& box) {
     require_positive("cell size cell_size_m", cell_size_m);
     box.validate();

@@ -262,7 +262,7 @@ class Injector {
   std::size_t next_bin_ = 0;
   std::int64_t count_ = 0;
 
-  // ---- checkpoint (issue 11): both random-number streams (standard text form, exact), the
+  // ---- checkpoint (docs/reliability.md): both random-number streams (standard text form, exact), the
   // size of the next grain, the mass targets and the count. The options belong to the scene.
  public:
   void save(io::checkpoint_writer& w, const std::string& p) const {

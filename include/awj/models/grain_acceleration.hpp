@@ -17,7 +17,7 @@
 //   auto r = models::accelerate_grains(in, coupling::SchillerNaumann{});
 //   r.exit_grain_speed_m_s, r.exit_water_speed_m_s, r.x_m[i], r.grain_speed_m_s[i], ...
 //
-// The same inputs are what a DEM-in-prescribed-jet run needs (issue 7 compares the two).
+// The same inputs are what a DEM-in-prescribed-jet run needs (docs/validation/coupling-drag.md compares the two).
 //
 // With `water_as_spray` the water does not fill the tube as a continuum: it crosses the bore as a
 // spray at the volume fraction that carries its mass flow, alpha = m_dot_water / (rho_w v A_tube)

@@ -10,8 +10,8 @@
 // How:    `kerf_sweep --calibrate` bisects beta until models::run_kerf_case(kerf_process{}) at the base
 //         point cuts 19.198 mm (beta to 1e-4 relative, 10 um grid) and prints the value; the test
 //         "models: the stored kerf calibration reproduces the base-point depth" re-checks it.
-// History: 4166.19 1/s for the first session's one-impact model (repeated_impacts = false);
-//         34942.5 1/s since the repeated-impact law became the default (session 2, issue 9).
+// The one-impact model (repeated_impacts = false) calibrates to 4166.19 1/s at the same point;
+// 34942.5 1/s is the value for the default repeated-impact law.
 // Change this value only by rerunning that command after a change of the model or its defaults.
 #pragma once
 

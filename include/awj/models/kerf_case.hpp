@@ -51,7 +51,7 @@ struct kerf_process {
   // erosion law of the workpiece (C45 defaults, erosion.hpp)
   FinnieBitter erosion{};
   /// true (default): a grain keeps striking until its energy is spent (RepeatedImpacts, erosion.hpp);
-  /// false: one impact per grain (the first session's model; its own beta would have to be
+  /// false: one impact per grain (the one-impact model; its own beta would have to be
   /// recalibrated: it was 4166.19 1/s).
   bool repeated_impacts = true;
   // kerf speed loss (the calibrated constant)

@@ -447,7 +447,7 @@ class WearMap {
   std::vector<long long> count_;
   long long skipped_ = 0;
 
-  // ---- checkpoint (issue 11): the eroded volume and impact count of every face and the
+  // ---- checkpoint (docs/reliability.md): the eroded volume and impact count of every face and the
   // skipped count; the mesh and the law belong to the scene (the face count is checked).
  public:
   void save(io::checkpoint_writer& w, const std::string& p) const {

@@ -11,7 +11,7 @@
 // "dem: the AVX-512 contact loop agrees with the scalar one" checks it. Selected at run time
 // (__builtin_cpu_supports), so the library still builds without -march.
 //
-// Flat loop (session 3): the lanes run over consecutive half-list contacts whatever their owner
+// Flat loop: the lanes run over consecutive half-list contacts whatever their owner
 // (full batches: the bed's 6 contacts per owner filled 6 of 8 lanes in the per-grain loop), and
 // both grains of each lane are read as eight 96-byte records transposed in registers
 // (load_grains8) instead of 22 gathers: on the Zen 4 machine of docs/performance.md the gathers
