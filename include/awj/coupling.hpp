@@ -1,5 +1,6 @@
 // awj/coupling.hpp: the couplings between solvers (umbrella header).
 #pragma once
+#include "coupling/dem_fem_contact.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/nozzle_tracking.hpp"
 #include "coupling/prescribed_flow.hpp"

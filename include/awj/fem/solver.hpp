@@ -38,9 +38,10 @@
 // Boundaries: fixed and symmetry (velocity components held at zero), prescribed velocities,
 //   rigid planar walls (frictionless, kinematic), Lysmer & Kuhlemeyer (1969) viscous
 //   non-reflecting faces t = -rho c_p (v.n) n - rho c_s (v - (v.n) n).
-// Contact: rigid spheres (fem::rigid_sphere, the stand-in for DEM grains) against the nodes of
-//   the exterior faces of live elements, penalty k = penalty_scale * K * sqrt(A_node); the
-//   reaction acts on the sphere; each impact is recorded (impact_record).
+// Contact: rigid spheres (fem::rigid_sphere, a prescribed impactor) against the nodes of the
+//   exterior faces of live elements, penalty k = penalty_scale * K * sqrt(A_node); the reaction
+//   acts on the sphere; each impact is recorded (impact_record). DEM grains reach the live
+//   surface through coupling::DemFemContact (surface_faces(), add_coupling_force()).
 // Instability detection: non-positive Jacobian, non-finite acceleration, hourglass energy above
 //   hourglass_energy_limit of the internal energy, hourglass kinetic energy above
 //   hourglass_kinetic_limit of it, a user step above the transit limit: each an
@@ -65,6 +66,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -82,7 +84,8 @@ namespace awj::fem {
 /// Velocity components, as bit masks for constraints.
 enum dof : unsigned { dof_x = 1u, dof_y = 2u, dof_z = 4u, dof_all = 7u };
 
-/// A rigid sphere impactor (the stand-in for a DEM grain until the coupling adapts DEM grains).
+/// A rigid sphere impactor moved by its contact force alone (a prescribed test impactor; DEM
+/// grains use coupling::DemFemContact).
 struct rigid_sphere {
   vec3 position_m = vec3::Zero();
   vec3 velocity_m_s = vec3::Zero();
@@ -100,6 +103,13 @@ struct impact_record {
   real max_crater_depth_m = 0;  ///< deepest displacement of a contacted node against the surface normal
   real eroded_volume_m3 = 0;    ///< reference volume of the elements eroded during the contact
   bool active = false;
+};
+
+/// One exterior face of the live elements: its four nodes in the element's face order (outward
+/// normal (n1 - n0) x (n2 - n0)) and the element it belongs to.
+struct surface_face {
+  std::array<index_t, 4> n;
+  index_t element;
 };
 
 /// What erosion removed so far (reference volume, mass, and the energies the elements carried).
@@ -121,6 +131,12 @@ struct solver_options {
   real q_linear = 0.06;                ///< bulk viscosity C1
   real hourglass_energy_limit = 0.1;   ///< hourglass / peak internal energy above which the run stops
   real hourglass_check_floor = 0.01;   ///< the hourglass checks start once internal energy > floor * peak total energy
+  /// the three energy checks (hourglass energy, hourglass kinetic energy, energy balance) start
+  /// once the body holds or has been given more than the energy of a uniform volumetric strain of
+  /// this size, K eps^2 V / 2 (K the reference bulk modulus, V the body's volume): below it the
+  /// energies of a body at rest are round-off (the density rho0 V / V differs from rho0 in the last
+  /// bit, a pressure of K 1e-16) and so are their ratios; a blow-up grows exponentially through it
+  real energy_check_strain = 1e-6;
   /// mean hourglass kinetic energy over the last hourglass_kinetic_window steps / peak internal
   /// energy above which the run stops; it sees free hourglass modes, which book no hourglass
   /// energy. 0.1: measured at most 0.05 in resolved contacts and 0.08 in the under-resolved
@@ -162,6 +178,7 @@ class Solver {
     require_non_negative("q_linear", opt.q_linear);
     require_positive("hourglass_energy_limit", opt.hourglass_energy_limit);
     require_in_range("hourglass_check_floor", opt.hourglass_check_floor, 0.0, 1.0);
+    require_in_range("energy_check_strain", opt.energy_check_strain, 0.0, 1e-2);
     require_positive("hourglass_kinetic_limit", opt.hourglass_kinetic_limit);
     require_positive("energy_balance_limit", opt.energy_balance_limit);
     require_positive("penalty_scale", opt.penalty_scale);
@@ -180,6 +197,10 @@ class Solver {
     mask_.assign(N, 0);
     pmask_.assign(N, 0);
     pv_.assign(N, vec3::Zero());
+    fc_.assign(N, vec3::Zero());
+    fc_mark_.assign(N, 0);
+    fc_last_.assign(N, vec3::Zero());
+    fc_last_mark_.assign(N, 0);
     live_count_.assign(N, 0);
     V0_.resize(E);
     V_.resize(E);
@@ -223,6 +244,12 @@ class Solver {
     for (index_t e = 0; e < ne_; ++e)
       for (int I = 0; I < 8; ++I) node_ref_[fill[conn(e)[I]]++] = 8 * e + I;
     G_ = model_.shear_modulus_Pa();
+    {
+      real vol = 0;
+      for (real v : V0_) vol += v;
+      const real K0 = rho0 * std::pow(eos_.sound_speed_m_s(rho0, 0.0), 2);
+      energy_floor_J_ = 0.5 * K0 * opt_.energy_check_strain * opt_.energy_check_strain * vol;
+    }
     c_p0_ = std::sqrt((rho0 * std::pow(eos_.sound_speed_m_s(rho0, 0.0), 2) + 4.0 / 3.0 * G_) / rho0);
     c_s0_ = std::sqrt(G_ / rho0);
   }
@@ -311,6 +338,8 @@ class Solver {
     return dt_limit_;
   }
   real stable_dt_s() { return opt_.safety * transit_limit_s(); }
+  /// The same, under the name a Simulation component provides (awj::Component).
+  real stable_dt() { return stable_dt_s(); }
 
   /// One step with the automatic step; returns the step used.
   real step() {
@@ -405,6 +434,40 @@ class Solver {
       if (alive_[e]) m = std::max(m, von_mises_Pa(e));
     return m;
   }
+  /// Exterior faces of the live elements (rebuilt when elements erode: the faces an eroded
+  /// element uncovers are surface from the next call on).
+  const std::vector<surface_face>& surface_faces() {
+    rebuild_surface();
+    return surface_;
+  }
+  /// Changes whenever the exterior surface is rebuilt (erosion, a restart): a coupling that
+  /// indexes the faces rebuilds its index when it changes.
+  std::uint64_t surface_generation() const noexcept { return surface_generation_; }
+  /// Velocity of node i at the current time t^n (the solver keeps v^(n-1/2); this adds the half
+  /// kick v^(n-1/2) + dt^(n-1/2) / 2 (a^n + f_c / m), a^n the acceleration of the internal and
+  /// external forces and f_c the coupling force of the step just taken, the predictor of the
+  /// coupling force of t^n, which is not known yet: exact at rest and for a steady contact).
+  vec3 velocity_at_time_m_s(index_t i) const {
+    check_node(i);
+    return fc_last_mark_[i] ? vec3(v_[i] + 0.5 * dt_prev_ * (a_[i] + fc_last_[i] / mass_[i])) : vec3(v_[i] + 0.5 * dt_prev_ * a_[i]);
+  }
+  /// A force on node i from a coupling (N), at the current configuration: forces added between
+  /// two steps act in the next step like the internal forces of this time (the central-difference
+  /// kick by (dt^(n-1/2) + dt^(n+1/2)) / 2), their work is booked in external_work_J()
+  /// (trapezoidal, as for the external forces), and they are cleared after that step.
+  void add_coupling_force(index_t i, const vec3& f_N) {
+    check_node(i);
+    if (!fc_mark_[i]) {
+      fc_mark_[i] = 1;
+      fc_nodes_.push_back(i);
+    }
+    fc_[i] += f_N;
+  }
+  /// The energy (J) the couplings' bodies in contact can put in, e.g. the kinetic energy of the
+  /// grains touching the body: it joins the peak energy the hourglass checks start from and the
+  /// scale of the energy-balance check, as the rigid spheres' kinetic energy does (held until set
+  /// again).
+  void set_coupling_energy_scale_J(real e_J) { coupling_scale_J_ = e_J > 0 ? e_J : 0; }
   /// Exterior faces of the live elements as triangles, with the owning element of each.
   void surface_triangles(std::vector<std::array<index_t, 3>>& tris, std::vector<index_t>& owner) {
     rebuild_surface();
@@ -425,10 +488,7 @@ class Solver {
     int side;
     real force_N;
   };
-  struct face {
-    std::array<index_t, 4> n;
-    index_t element;
-  };
+  using face = surface_face;
   struct nrb_node {
     index_t node;
     mat3 C;  ///< dashpot matrix (N s / m)
@@ -466,6 +526,21 @@ class Solver {
 
   real advance(real dt) {
     const real h = 0.5 * (dt_prev_ + dt);
+    // coupling forces of t^n: the second half of the trapezoidal work of the step that ended at
+    // t^n (with v^(n-1/2)), then they join the acceleration of t^n for the kick
+    for (index_t i : fc_last_nodes_) {
+      fc_last_[i].setZero();
+      fc_last_mark_[i] = 0;
+    }
+    fc_last_nodes_.clear();
+    if (!fc_nodes_.empty()) {
+      real w = 0;
+      for (index_t i : fc_nodes_) {
+        w += fc_[i].dot(v_[i]);
+        a_[i] += fc_[i] / mass_[i];
+      }
+      w_in_ += 0.5 * dt_prev_ * w;
+    }
     for (std::size_t k = 0; k < nrb_nodes_.size(); ++k) nrb_vold_[k] = v_[nrb_nodes_[k].node];
     real ke = 0, wcon = 0;
 #pragma omp parallel for reduction(+ : ke, wcon) if (nn_ > 4096)
@@ -525,6 +600,15 @@ class Solver {
 #pragma omp parallel for reduction(+ : wf) if (nn_ > 4096)
     for (index_t i = 0; i < nn_; ++i) wf += fext_used_[i].dot(v_[i]);
     for (const auto& [i, fx] : extra_) wf += fx.dot(v_[i]);
+    for (index_t i : fc_nodes_) {
+      wf += fc_[i].dot(v_[i]);
+      fc_last_[i] = fc_[i];
+      fc_last_mark_[i] = 1;
+      fc_[i].setZero();
+      fc_mark_[i] = 0;
+    }
+    fc_last_nodes_.swap(fc_nodes_);
+    fc_nodes_.clear();
     w_in_ += 0.5 * dt * wf;
     for (auto& s : spheres_) {
       s.velocity_m_s += h * s.force_N / s.mass_kg;
@@ -725,11 +809,12 @@ class Solver {
     dt_limit_ = dt_min;
     real sphere_ke = 0;
     for (const auto& sp : spheres_) sphere_ke += 0.5 * sp.mass_kg * sp.velocity_m_s.squaredNorm();
-    peak_energy_ = std::max(peak_energy_, ke_ + ie_ + sphere_ke);
+    peak_energy_ = std::max(peak_energy_, ke_ + ie_ + sphere_ke + coupling_scale_J_);
     // against the peak internal energy so far: in a vibration the internal energy passes through
     // zero twice a period while the hourglass energy stored or spent does not
     peak_ie_ = std::max(peak_ie_, ie_);
-    if (peak_ie_ > opt_.hourglass_check_floor * peak_energy_ && hge_total_ > opt_.hourglass_energy_limit * peak_ie_) {
+    const bool energetic = peak_energy_ > energy_floor_J_;
+    if (energetic && peak_ie_ > opt_.hourglass_check_floor * peak_energy_ && hge_total_ > opt_.hourglass_energy_limit * peak_ie_) {
       index_t worst = 0;
       for (index_t e = 0; e < ne_; ++e)
         if (hge_[e] > hge_[worst]) worst = e;
@@ -739,7 +824,7 @@ class Solver {
     }
     // the hourglass kinetic energy (header comment): mean over the last window of steps since the
     // check started (earlier steps count as zero), against the same peak internal energy
-    if (dt > 0 && peak_ie_ > opt_.hourglass_check_floor * peak_energy_) {
+    if (dt > 0 && energetic && peak_ie_ > opt_.hourglass_check_floor * peak_energy_) {
       hgk_sum_ += hgk_ - hgk_win_[hgk_pos_];
       hgk_win_[hgk_pos_] = hgk_;
       hgk_pos_ = (hgk_pos_ + 1) % hourglass_kinetic_window;
@@ -833,8 +918,8 @@ class Solver {
     // what contact can put in), never the round-off of a body still at rest
     real sphere_ke = 0;
     for (const auto& sp : spheres_) sphere_ke += 0.5 * sp.mass_kg * sp.velocity_m_s.squaredNorm();
-    eb_scale_ = std::max({eb_scale_, eb_b0_ + w_in_, held + sphere_ke});
-    if (!std::isfinite(b) || (eb_scale_ > 0 && eb_err_ > opt_.energy_balance_limit * eb_scale_)) {
+    eb_scale_ = std::max({eb_scale_, eb_b0_ + w_in_, held + sphere_ke + coupling_scale_J_});
+    if (!std::isfinite(b) || (eb_scale_ > energy_floor_J_ && eb_err_ > opt_.energy_balance_limit * eb_scale_)) {
       index_t fast = 0;
       for (index_t i = 1; i < nn_; ++i)
         if (v_[i].squaredNorm() > v_[fast].squaredNorm()) fast = i;
@@ -848,6 +933,7 @@ class Solver {
   void rebuild_surface() {
     if (!surface_dirty_) return;
     surface_dirty_ = false;
+    ++surface_generation_;
     struct key {
       std::array<index_t, 4> sorted;
       index_t element;
@@ -972,10 +1058,19 @@ class Solver {
   std::vector<contact_node> contact_nodes_;
   std::vector<rigid_sphere> spheres_;
   std::vector<index_t> sphere_contact_;
+  // coupling forces added since the last step, the nodes they act on and their marks
+  std::vector<vec3> fc_;
+  std::vector<unsigned char> fc_mark_;
+  std::vector<index_t> fc_nodes_;
+  // the coupling forces of the last step (velocity_at_time_m_s's predictor)
+  std::vector<vec3> fc_last_;
+  std::vector<unsigned char> fc_last_mark_;
+  std::vector<index_t> fc_last_nodes_;
+  std::uint64_t surface_generation_ = 0;
   std::vector<impact_record> impacts_;
   erosion_totals eroded_;
   bool surface_dirty_ = true, initialised_ = false;
-  real G_ = 0, c_p0_ = 0, c_s0_ = 0;
+  real G_ = 0, c_p0_ = 0, c_s0_ = 0, energy_floor_J_ = 0, coupling_scale_J_ = 0;
   real t_ = 0, dt_prev_ = 0, dt_limit_ = 0, contact_dt_limit_ = std::numeric_limits<real>::infinity();
   index_t steps_ = 0, dt_element_ = 0;
   real ke_ = 0, ie_ = 0, hge_total_ = 0, ie_sync_ = 0, hg_sync_ = 0, nrb_work_ = 0, peak_energy_ = 0, peak_ie_ = 0;
@@ -990,7 +1085,7 @@ class Solver {
   int hgk_pos_ = 0;
   std::vector<real> hgk_e_;
 
-  // ---- checkpoint (issue 11; docs/reliability.md) ------------------------------------------
+  // ---- checkpoint (docs/reliability.md) ----------------------------------------------------
   // The state: nodal kinematics, prescribed velocities and constraints, element stresses,
   // energies, material state (plastic strain, temperature, ...), damage, erosion flags and
   // totals, hourglass histories, the exterior surface and its contact nodes, rigid spheres and
@@ -1025,6 +1120,12 @@ class Solver {
     hk.push_back(static_cast<real>(hgk_pos_));
     hk.push_back(hgk_);
     w.vector(p + ".hourglass_kinetic", hk);
+    std::vector<std::pair<index_t, vec3>> fc;
+    for (index_t i : fc_nodes_) fc.emplace_back(i, fc_[i]);
+    w.vector(p + ".coupling_forces", fc);
+    std::vector<std::pair<index_t, vec3>> fl;
+    for (index_t i : fc_last_nodes_) fl.emplace_back(i, fc_last_[i]);
+    w.vector(p + ".coupling_forces_last", fl);
   }
   /// Restores a state written by save() into a solver built on the same mesh with the same set-up;
   /// every array is read and its length checked before any member changes.
@@ -1095,6 +1196,13 @@ class Solver {
         throw io_error(r.origin(), "FEM checkpoint: hourglass kinetic energy window has the wrong length or position");
     }
     if (!std::isfinite(scal[0]) || cnt[0] < 0) throw io_error(r.origin(), "FEM checkpoint: time or step out of range");
+    std::vector<std::pair<index_t, vec3>> fc;
+    if (r.has(p + ".coupling_forces")) fc = r.template vector<std::pair<index_t, vec3>>(p + ".coupling_forces");
+    std::vector<std::pair<index_t, vec3>> fl;
+    if (r.has(p + ".coupling_forces_last")) fl = r.template vector<std::pair<index_t, vec3>>(p + ".coupling_forces_last");
+    for (const auto* list : {&fc, &fl})
+      for (const auto& [i, f] : *list)
+        if (i < 0 || i >= nn_ || !f.allFinite()) throw io_error(r.origin(), "FEM checkpoint: coupling force on a node out of range or not finite");
     x_ = std::move(x); v_ = std::move(v); a_ = std::move(a); ext_ = std::move(ext); pv_ = std::move(pv); mass_ = std::move(mass);
     mask_ = std::move(mask); pmask_ = std::move(pmask); live_count_ = std::move(live); V_ = std::move(V); me_ = std::move(me);
     rho_ = std::move(rho); e_ = std::move(e); Eint_ = std::move(Ei); p_ = std::move(pr); q_ = std::move(q); dmg_v_ = std::move(dm);
@@ -1113,6 +1221,23 @@ class Solver {
     w_in_ = eb[0]; eroded_hg_ = eb[1]; wall_loss_ = eb[2]; eb_b0_ = eb[3]; eb_err_ = eb[4]; eb_scale_ = eb[5];
     eb_started_ = eb[6] != 0;
     eb_w_ = eb[7];
+    for (index_t i : fc_nodes_) {
+      fc_[i].setZero();
+      fc_mark_[i] = 0;
+    }
+    fc_nodes_.clear();
+    for (const auto& [i, f] : fc) add_coupling_force(i, f);
+    for (index_t i : fc_last_nodes_) {
+      fc_last_[i].setZero();
+      fc_last_mark_[i] = 0;
+    }
+    fc_last_nodes_.clear();
+    for (const auto& [i, f] : fl) {
+      fc_last_[i] = f;
+      fc_last_mark_[i] = 1;
+      fc_last_nodes_.push_back(i);
+    }
+    ++surface_generation_;  // the restored surface is another one for any index built on the old
     hgk_win_.fill(0.0);
     hgk_sum_ = 0;
     hgk_pos_ = 0;
