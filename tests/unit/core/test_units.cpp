@@ -3,6 +3,8 @@
 #include <awj/core/units.hpp>
 #include <initializer_list>
 
+#include "../approx.hpp"
+
 using namespace awj::units;
 
 // Each conversion is a single correctly rounded operation, so it must equal the same literal
@@ -23,11 +25,11 @@ TEST_CASE("core: unit conversions to SI are exact") {
 
 TEST_CASE("core: unit conversions round-trip") {
   for (double v : {0.045, 0.09, 0.135, 0.18, 80.0, 240.0, 3.0, 360.0}) {
-    CHECK(to_kg_per_min(kg_per_min(v)) == doctest::Approx(v).epsilon(1e-15));
-    CHECK(to_mm_per_min(mm_per_min(v)) == doctest::Approx(v).epsilon(1e-15));
-    CHECK(to_mm(mm(v)) == doctest::Approx(v).epsilon(1e-15));
-    CHECK(to_MPa(MPa(v)) == doctest::Approx(v).epsilon(1e-15));
-    CHECK(to_deg(deg(v)) == doctest::Approx(v).epsilon(1e-15));
+    CHECK(to_kg_per_min(kg_per_min(v)) == awj::test::rel(v).epsilon(1e-15));
+    CHECK(to_mm_per_min(mm_per_min(v)) == awj::test::rel(v).epsilon(1e-15));
+    CHECK(to_mm(mm(v)) == awj::test::rel(v).epsilon(1e-15));
+    CHECK(to_MPa(MPa(v)) == awj::test::rel(v).epsilon(1e-15));
+    CHECK(to_deg(deg(v)) == awj::test::rel(v).epsilon(1e-15));
   }
   CHECK(mm_per_min(60000.0) == 1.0);  // 60 000 mm/min = 1 m/s
 }
