@@ -4,6 +4,8 @@
 #include <awj/coupling/drag.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 
 TEST_CASE("coupling: Di Felice voidage exponent chi and correction eps^(-chi) equal the hand-computed values") {
@@ -43,14 +45,14 @@ TEST_CASE("coupling: Di Felice voidage exponent chi and correction eps^(-chi) eq
       const coupling::drag_state s{rho, mu, eps[k], d};
       const double f = coupling::DiFelice{}.force_N(s, vec3(0, 0, w)).z();
       CHECK(f / (0.5 * rho * r.cd * area * w * w) == doctest::Approx(r.factor[k]).epsilon(1e-11));
-      CHECK(coupling::DiFelice{}.force_N(s, vec3(0, 0, -w)).z() == doctest::Approx(-f).epsilon(1e-15));
+      CHECK(coupling::DiFelice{}.force_N(s, vec3(0, 0, -w)).z() == awj::test::rel(-f).epsilon(1e-15));
     }
   }
   // eps = 1: no correction whatever chi is (clear fluid); the other rows' ends: chi -> 3.7
   const coupling::drag_state clear{rho, mu, 1.0, d};
   const double w = 10.0;
   const double Re = rho * w * d / mu, cd = std::pow(0.63 + 4.8 / std::sqrt(Re), 2);
-  CHECK(coupling::DiFelice{}.force_N(clear, vec3(w, 0, 0)).x() == doctest::Approx(0.5 * rho * cd * area * w * w).epsilon(1e-13));
+  CHECK(coupling::DiFelice{}.force_N(clear, vec3(w, 0, 0)).x() == awj::test::rel(0.5 * rho * cd * area * w * w).epsilon(1e-13));
   CHECK(coupling::DiFelice::chi(1e-6) == doctest::Approx(3.7).epsilon(1e-12));
   CHECK(coupling::DiFelice::chi(1e9) == doctest::Approx(3.7).epsilon(1e-12));
 }

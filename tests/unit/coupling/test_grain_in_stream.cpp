@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <awj/coupling/drag.hpp>
@@ -14,6 +15,8 @@
 #include <awj/wear/finnie1960.hpp>
 #include <awj/wear/wear_map.hpp>
 #include <boost/numeric/odeint.hpp>
+
+#include "../approx.hpp"
 
 using namespace awj;
 
@@ -125,7 +128,7 @@ TEST_CASE("coupling: the first-water marker records the stage of each grain's fi
   CHECK_FALSE(r0.before_established);  // stage 1 has no rule
   CHECK(within_a_step_of(r0.t_s, 0.0));
   CHECK(r0.crossing_stage == 1);  // beyond the plane z = 1 mm from the first step, at rest
-  CHECK(r0.crossing_speed_m_s == doctest::Approx(0.0));
+  CHECK(std::abs(r0.crossing_speed_m_s) <= 1e-9);  // m/s: at rest with no force on it, 0 to round-off
   CHECK(r1.stage == 2);
   CHECK(r1.before_established);  // 1 us into the stage at z = 0: 0.1 mm of new water < 1 mm
   CHECK(within_a_step_of(r1.t_s, 6e-6 - t0));
@@ -141,7 +144,7 @@ TEST_CASE("coupling: the first-water marker records the stage of each grain's fi
   CHECK(r1.responded);
   CHECK(r1.first_speed_m_s == doctest::Approx(100.0).epsilon(1e-6));
   CHECK(r1.response_axial_m_s == doctest::Approx(100.0).epsilon(1e-6));
-  CHECK(r1.response_radial_m_s == doctest::Approx(0.0));  // at x = 1 mm moving along z
+  CHECK(std::abs(r1.response_radial_m_s) <= 1e-9);  // m/s: at x = 1 mm moving along z, 0 to round-off
   CHECK_FALSE(r2.responded);  // 20 + 6 us > 25 us
   CHECK_FALSE(r3.responded);
   CHECK(m.count(2, true) == 1);
@@ -253,12 +256,12 @@ TEST_CASE("coupling: the nozzle jet field puts the tube's water over the bore - 
     CHECK(s.water);
     CHECK(s.density_kg_m3 == 998.2);  // the droplets' own density; the fraction says how many
     // mass flux: alpha rho_w v over the bore equals rho_w v_jet over the orifice, to round-off
-    CHECK(s.spray_fraction * v_at * 0.51e-3 * 0.51e-3 == doctest::Approx(600 * 0.165e-3 * 0.165e-3).epsilon(1e-12));
+    CHECK(s.spray_fraction * v_at * 0.51e-3 * 0.51e-3 == awj::test::rel(600 * 0.165e-3 * 0.165e-3).epsilon(1e-12));
     CHECK(f.sample(vec3(0.1e-3, 0, 10e-3)).spray_fraction == 0);  // the chamber's jet is solid water
     // a given mass flow sets the fraction instead (a vena contracta of Cd = 0.7)
     p.water_mass_flow_kg_s = 0.7 * 998.2 * std::numbers::pi * 0.165e-3 * 0.165e-3 * 600;
     const coupling::NozzleJetField g(p);
-    CHECK(g.sample(off).spray_fraction == doctest::Approx(0.7 * s.spray_fraction).epsilon(1e-12));
+    CHECK(g.sample(off).spray_fraction == awj::test::rel(0.7 * s.spray_fraction).epsilon(1e-12));
     // a mass flow that would need more than the bore is capped at solid water
     p.water_mass_flow_kg_s = 1.0;
     CHECK(coupling::NozzleJetField(p).sample(off).spray_fraction == 1);
@@ -272,8 +275,8 @@ TEST_CASE("coupling: the nozzle jet field puts the tube's water over the bore - 
   CHECK(q.z_orifice_exit_m == nz.z_chamber_top_m);
   CHECK(q.z_tube_start_m == nz.z_tube_start_m);
   CHECK(q.z_exit_m == nz.z_exit_m);
-  CHECK(q.orifice_radius_m == doctest::Approx(0.165e-3).epsilon(1e-12));
-  CHECK(q.tube_radius_m == doctest::Approx(0.51e-3).epsilon(1e-12));
+  CHECK(q.orifice_radius_m == awj::test::rel(0.165e-3).epsilon(1e-12));
+  CHECK(q.tube_radius_m == awj::test::rel(0.51e-3).epsilon(1e-12));
   CHECK(coupling::NozzleJetField(q).water_speed_m_s(nz.z_exit_m) == 555.0);
   CHECK_THROWS_WITH_AS(coupling::nozzle_jet_params_for(nz, 600, x, std::vector<double>{590.0}), doctest::Contains("water_speed_m_s size"),
                        invalid_argument);
@@ -321,7 +324,7 @@ TEST_CASE("coupling: a grain in a spray accelerates as the droplets' momentum fl
   // Schiller-Naumann's 0.44 in the Newton regime
   const coupling::drag_state st{alpha * 998.2, 1e-3, 1.0, d};
   CHECK(coupling::DropletImpaction{}.force_N({998.2, 1e-3, alpha, d}, vec3(0, 0, 100)).z() ==
-        doctest::Approx(2 / 0.44 * coupling::SchillerNaumann{}.force_N(st, vec3(0, 0, 100)).z()).epsilon(1e-12));
+        awj::test::rel(2 / 0.44 * coupling::SchillerNaumann{}.force_N(st, vec3(0, 0, 100)).z()).epsilon(1e-12));
 }
 
 TEST_CASE("coupling: the focusing-tube ODE with the water as a spray follows the closed form of droplet impaction at zero loading") {
@@ -408,7 +411,7 @@ TEST_CASE("coupling: the drag over a grain's wetted surface is the drag law's wh
     const vec3 cap = coupling::surface_drag_N(half_space_stream{-(1 - d) * R}, sn, vec3::Zero(), vec3::Zero(), R);
     const double psi = std::acos(1 - d);
     CAPTURE(d);
-    CHECK(cap.x() == doctest::Approx(cap_share(d) * F.z()).epsilon(std::max(2e-3, 5 * h * h / (24 * psi * psi))));
+    CHECK(cap.x() == awj::test::rel(cap_share(d) * F.z()).epsilon(std::max(2e-3, 5 * h * h / (24 * psi * psi))));
   }
   // and a dry grain off the edge feels the air's drag only (the stream's would be 1000x larger)
   const vec3 dry = coupling::surface_drag_N(half_space_stream{-1.5 * R}, sn, vec3::Zero(), vec3::Zero(), R);
@@ -450,7 +453,7 @@ TEST_CASE("coupling: a grain reaching a coherent jet's edge at 10 m/s is turned 
   double x_min = 1;
   sim.run(40e-6, [&](auto& s) { x_min = std::min(x_min, s.dem().grains().template span<field::position<3>>()[0].x()); }, 0.02e-6);
   const vec3 v_end = sim.dem().grains().template span<field::velocity<3>>()[0];
-  CHECK((R - x_min) == doctest::Approx(delta_star).epsilon(0.05));
+  CHECK((R - x_min) == awj::test::rel(delta_star).epsilon(0.05));
   // Turned back, a little slower than it came: the slip is tilted by the grain's own radial speed
   // (v0 / U = 1/60 rad) toward the water on the way in and away on the way out, against the cap's
   // incidence of about sqrt(2 delta / R) ~ 0.6 rad, so the push is a few % stronger going in than
@@ -482,7 +485,7 @@ TEST_CASE("coupling: a grain reaching a coherent jet's edge at 10 m/s is turned 
   const vec3 x0(jp.orifice_radius_m, 0, 0.5 * (jp.z_orifice_exit_m + jp.z_tube_start_m));
   CHECK(jet.straddles_boundary(x0, R));
   CHECK_FALSE(jet.straddles_boundary(vec3(0, 0, x0.z()), R));  // on the axis: wholly in (0.165 mm > R)
-  CHECK(jet.distance_to_water_m(vec3(jp.orifice_radius_m + 2 * R, 0, x0.z())) == doctest::Approx(2 * R).epsilon(1e-12));
+  CHECK(jet.distance_to_water_m(vec3(jp.orifice_radius_m + 2 * R, 0, x0.z())) == awj::test::rel(2 * R).epsilon(1e-12));
   dem::Solver<Law> d3(Law(garnet, garnet, 0.5, 0.3), Law(garnet, garnet, 0.5, 0.3), dem::NoRolling{}, o);
   d3.add_grain(x0, vec3(-v0, 0, 0), R, rho);
   Simulation sim3(none{}, std::move(d3), none{}, coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann>(jet, {}, on));
@@ -536,13 +539,13 @@ TEST_CASE("coupling: in water that varies smoothly across a grain the surface dr
   };
   const vec3 ref = brute_force(20000);
   REQUIRE((ref - brute_force(10000)).norm() < 1e-4 * ref.norm());
-  CHECK(F.x() == doctest::Approx(ref.x()).epsilon(1e-3));
+  CHECK(F.x() == awj::test::rel(ref.x()).epsilon(1e-3));
   CHECK(F.z() == doctest::Approx(ref.z()).epsilon(1e-3));
   CHECK(F.x() < 0);  // toward the thinner spray (-x)
   // the formula's sideways part, grad f = f0 g x-hat: F_x = f0 w_x - R f0 g ((4/5) w_x^2 + (4/15) (1 - w_x^2)),
   // with w_x = w-hat . x-hat: about 4.8 % of f0 (4/15 R g) toward -x
   const double f0 = coupling::DropletImpaction{}.force_N({998.2, 1e-3, 0.05, 2 * R}, w).norm(), wx = wh.x();
-  CHECK(F.x() == doctest::Approx(f0 * wx - R * f0 * 2000 * (0.8 * wx * wx + (4.0 / 15.0) * (1 - wx * wx))).epsilon(1e-9));
+  CHECK(F.x() == awj::test::rel(f0 * wx - R * f0 * 2000 * (0.8 * wx * wx + (4.0 / 15.0) * (1 - wx * wx))).epsilon(1e-9));
   // a uniform spray gets the law exactly
   const vec3 U = coupling::surface_drag_gradient_N(linear_spray{0.05, 0}, sn, vec3::Zero(), v, R);
   const vec3 law = coupling::DropletImpaction{}.force_N({998.2, 1e-3, 0.05, 2 * R}, w);
@@ -571,9 +574,9 @@ TEST_CASE("coupling: the nozzle jet field's Gaussian spray carries the jet's mas
     }
     CAPTURE(z);
     CHECK(jet.gaussian_axis_fraction(z) < 1);
-    CHECK(m == doctest::Approx(0.036).epsilon(1e-3));
+    CHECK(m == awj::test::rel(0.036).epsilon(1e-3));
     // the same second moment as the top hat of radius r_j: <r^2> = r_j^2 / 2 (1e-3: the cut-off)
-    CHECK(r2 / a == doctest::Approx(jet.jet_radius_m(z) * jet.jet_radius_m(z) / 2).epsilon(1e-3));
+    CHECK(r2 / a == awj::test::rel(jet.jet_radius_m(z) * jet.jet_radius_m(z) / 2).epsilon(1e-3));
     CHECK_FALSE(jet.sample(vec3(1.01 * rc, 0, z)).water);
     CHECK_FALSE(jet.straddles_boundary(vec3(rc, 0, z), 90e-6));  // no edge: the gradient rule's
   }
@@ -613,7 +616,7 @@ TEST_CASE("coupling: exit steadiness - exact on a small case - its two tests fal
   CHECK(r.third_quarter_exits == 2);
   CHECK(r.last_quarter_exits == 2);
   CHECK(r.rate_steady);
-  CHECK(r.last_quarter_exit_rate_kg_s == doctest::Approx(2e-8 / 1.75).epsilon(1e-14));
+  CHECK(r.last_quarter_exit_rate_kg_s == awj::test::rel(2e-8 / 1.75).epsilon(1e-14));
   CHECK(r.exit_to_feed() == doctest::Approx(2.0 / 1.75).epsilon(1e-14));
   // order does not matter
   std::reverse(e.begin(), e.end());

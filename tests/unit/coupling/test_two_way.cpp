@@ -5,6 +5,8 @@
 #include <awj/simulation.hpp>
 #include <awj/sph.hpp>
 
+#include "../approx.hpp"
+
 using namespace awj;
 
 namespace {
@@ -71,6 +73,6 @@ TEST_CASE("coupling: two-way SPH-DEM drag is the single-grain drag law inside un
   sim.coupling<0>().before_step(sim, 0.0);
   const vec3 F = sim.dem().external_force()[0];
   const vec3 expect = coupling::SchillerNaumann{}.force_N(coupling::drag_state{998.2, 1e-3, 1.0, 80e-6}, -vg);
-  CHECK(F.z() == doctest::Approx(expect.z()).epsilon(0.02));
+  CHECK(F.z() == awj::test::rel(expect.z()).epsilon(0.02));
   CHECK(std::abs(F.x()) < 1e-3 * std::abs(F.z()));
 }
