@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using awj::dem::elastic_material;
 using awj::dem::HertzMindlin;
@@ -84,8 +86,8 @@ TEST_SUITE("validation") {
       const real R = 0.01, v = 10, mass = sphere_mass(R, m.rho);
       const hertz_ref ref = hertz(m.E / (2 * (1 - m.nu * m.nu)), R / 2, mass / 2, 2 * v);
       CHECK(ref.force_N == doctest::Approx(m.F_kN * 1e3).epsilon(0.005));  // table rounding
-      CHECK(ref.overlap_m == doctest::Approx(m.d_um * 1e-6).epsilon(0.005));
-      CHECK(ref.time_s == doctest::Approx(m.T_us * 1e-6).epsilon(0.005));
+      CHECK(ref.overlap_m == awj::test::rel(m.d_um * 1e-6).epsilon(0.005));
+      CHECK(ref.time_s == awj::test::rel(m.T_us * 1e-6).epsilon(0.005));
       dem::solver_options o;
       o.max_impact_speed_m_s = 2 * v;
       dem::Solver<HertzMindlin> s(law, law, dem::NoRolling{}, o);
@@ -105,8 +107,8 @@ TEST_SUITE("validation") {
         prev_t = s.time_s();
       }
       CHECK(fmax == doctest::Approx(ref.force_N).epsilon(0.01));
-      CHECK(dmax == doctest::Approx(ref.overlap_m).epsilon(0.01));
-      CHECK(t1 - t0 == doctest::Approx(ref.time_s).epsilon(0.01));
+      CHECK(dmax == awj::test::rel(ref.overlap_m).epsilon(0.01));
+      CHECK(t1 - t0 == awj::test::rel(ref.time_s).epsilon(0.01));
       // elastic: the spheres leave with their incoming speed
       CHECK(s.velocities()[0].x() == doctest::Approx(-v).epsilon(0.01));
     }
@@ -124,12 +126,12 @@ TEST_SUITE("validation") {
       const real R = 0.1, v = 0.2;
       const hertz_ref ref = hertz(m.E / (1 - m.nu * m.nu), R, sphere_mass(R, m.rho), v);
       CHECK(ref.force_N == doctest::Approx(m.F_kN * 1e3).epsilon(0.005));
-      CHECK(ref.overlap_m == doctest::Approx(m.d_um * 1e-6).epsilon(0.005));
-      CHECK(ref.time_s == doctest::Approx(m.T_us * 1e-6).epsilon(0.005));
+      CHECK(ref.overlap_m == awj::test::rel(m.d_um * 1e-6).epsilon(0.005));
+      CHECK(ref.time_s == awj::test::rel(m.T_us * 1e-6).epsilon(0.005));
       const impact_result r = wall_impact_run(wall, R, m.rho, vec3(0, 0, -v), ref.time_s / 1000);
       CHECK(r.peak_force_N == doctest::Approx(ref.force_N).epsilon(0.01));
-      CHECK(r.peak_overlap_m == doctest::Approx(ref.overlap_m).epsilon(0.01));
-      CHECK(r.duration_s == doctest::Approx(ref.time_s).epsilon(0.01));
+      CHECK(r.peak_overlap_m == awj::test::rel(ref.overlap_m).epsilon(0.01));
+      CHECK(r.duration_s == awj::test::rel(ref.time_s).epsilon(0.01));
       CHECK(r.v_after.z() == doctest::Approx(v).epsilon(0.01));
     }
   }
@@ -246,7 +248,7 @@ TEST_CASE("dem: Hertz-Mindlin force: Hertz normal force - Coulomb limit - tangen
   c.velocity_m_s.setZero();
   law.force(c, h);
   CHECK(std::abs(h.spring_m.dot(c.normal)) < 1e-12 * len);
-  CHECK(h.spring_m.norm() == doctest::Approx(len).epsilon(1e-12));
+  CHECK(h.spring_m.norm() == awj::test::rel(len).epsilon(1e-12));
   // An approach adds damping, a separation removes it; never attraction.
   c.normal = vec3::UnitZ();
   c.velocity_m_s = vec3(0, 0, -1e3);
@@ -353,7 +355,7 @@ TEST_CASE("dem: EPSD rolling resistance stops a rolling sphere at 7 v0^2 / (10 m
                        << "); relative errors " << x_max / L - 1 << ", " << t_rest / t_stop - 1 << "; deceleration "
                        << (v_a - v_b) / (0.5 * t0) / (5.0 / 7.0 * mu_r * g) - 1);
     if (eta_r == 0) {
-      CHECK(x_max == doctest::Approx(L).epsilon(2e-5));
+      CHECK(x_max == awj::test::rel(L).epsilon(2e-5));
       CHECK(t_rest == doctest::Approx(t_stop).epsilon(5e-6));
       CHECK(std::abs(x_max - L0) > 10 * 2e-5 * L);  // the elastic half-roll is resolved
     } else {
@@ -381,7 +383,7 @@ TEST_CASE("dem: time step bound from the Hertz contact time and the Rayleigh tim
   const real t_rayleigh = pi * r2 * std::sqrt(rho / G) / (0.1631 * 0.27 + 0.8766);
   const real t_hertz = std::min(law.contact_time_s(r2 / 2, m2 / 2, 300), wall.contact_time_s(r2, m2, 300));
   const real expect = std::min(0.05 * t_hertz, 0.2 * t_rayleigh);
-  CHECK(s.stable_dt() == doctest::Approx(expect).epsilon(1e-12));
+  CHECK(s.stable_dt() == awj::test::rel(expect).epsilon(1e-12));
   CHECK_THROWS_AS(s.step(1.01 * expect), awj::invalid_argument);
   CHECK_THROWS_AS(s.step(-1e-9), awj::invalid_argument);
   try {

@@ -15,6 +15,8 @@
 #include <omp.h>
 #endif
 
+#include "../approx.hpp"
+
 using namespace awj;
 using awj::dem::elastic_material;
 using awj::dem::HertzMindlin;
@@ -90,7 +92,7 @@ TEST_SUITE("validation") {
       } else {
         const real a = g * (std::sin(th) - mu * std::cos(th));
         CHECK(s.velocities()[0].norm() / s.time_s() == doctest::Approx(a).epsilon(0.01));
-        CHECK(along == doctest::Approx(0.5 * a * s.time_s() * s.time_s()).epsilon(0.01));
+        CHECK(along == awj::test::rel(0.5 * a * s.time_s() * s.time_s()).epsilon(0.01));
         // sliding, not rolling: the spin stays far below v / R
         CHECK(s.angular_velocities()[0].norm() * R < 0.01 * s.velocities()[0].norm());
       }
@@ -392,8 +394,8 @@ TEST_CASE("dem: plane wall impact event: one per contact - with the normal and t
   CHECK(ev.normal_speed_m_s == doctest::Approx(v * std::sin(th)).epsilon(1e-3));
   CHECK(ev.tangential_speed_m_s == doctest::Approx(v * std::cos(th)).epsilon(1e-3));
   CHECK(ev.angle_rad == doctest::Approx(th).epsilon(1e-3));
-  CHECK(ev.grain_mass_kg == doctest::Approx(sphere_mass(R, rho)).epsilon(1e-12));
-  CHECK(ev.grain_diameter_m == doctest::Approx(2 * R).epsilon(1e-12));
+  CHECK(ev.grain_mass_kg == awj::test::rel(sphere_mass(R, rho)).epsilon(1e-12));
+  CHECK(ev.grain_diameter_m == awj::test::rel(2 * R).epsilon(1e-12));
   CHECK(std::abs(ev.position_m.z()) < 1e-12);
   // the contact lasts many steps: still one event until the grain hits the lid
   std::vector<dem::wall_impact> got;
@@ -401,7 +403,7 @@ TEST_CASE("dem: plane wall impact event: one per contact - with the normal and t
   s.take_impacts(got);
   REQUIRE(got.size() == 2);
   CHECK(got[1].time_s > got[0].time_s);
-  CHECK(got[1].position_m.z() == doctest::Approx(3 * R).epsilon(1e-9));
+  CHECK(got[1].position_m.z() == awj::test::rel(3 * R).epsilon(1e-9));
   CHECK(s.impacts().empty());
 }
 
@@ -448,7 +450,7 @@ TEST_CASE("dem: a wall moving at v hits a grain at rest which rebounds at (1 + e
     const vec3 u = s.velocities()[0];
     CHECK(u.norm() == doctest::Approx((1 + e) * v).epsilon(0.01));
     CHECK(u.normalized().dot(expect_dir) > std::cos(0.03));
-    if (kind == 1) CHECK(s.pose_of_wall(0).translation_m.z() == doctest::Approx(v * s.time_s()).epsilon(1e-9));
+    if (kind == 1) CHECK(s.pose_of_wall(0).translation_m.z() == awj::test::rel(v * s.time_s()).epsilon(1e-9));
   }
 }
 
@@ -473,14 +475,14 @@ TEST_CASE("dem: a grain dropped on a moving belt slides at mu g then rolls at 2/
   const real dt = 0.5 * s.stable_dt();
   const real t_slip = 2 * u / (7 * mu * g);
   while (s.time_s() < 0.5 * t_slip) s.step(dt);
-  CHECK(s.velocities()[0].x() == doctest::Approx(mu * g * s.time_s()).epsilon(0.01));
+  CHECK(s.velocities()[0].x() == awj::test::rel(mu * g * s.time_s()).epsilon(0.01));
   CHECK(std::abs(s.velocities()[0].y()) < 1e-9);
   while (s.time_s() < 2 * t_slip) s.step(dt);
-  CHECK(s.velocities()[0].x() == doctest::Approx(2.0 / 7.0 * u).epsilon(0.01));
+  CHECK(s.velocities()[0].x() == awj::test::rel(2.0 / 7.0 * u).epsilon(0.01));
   // rolling: the contact point moves with the belt
-  CHECK(s.velocities()[0].x() - R * s.angular_velocities()[0].y() == doctest::Approx(u).epsilon(0.01));
+  CHECK(s.velocities()[0].x() - R * s.angular_velocities()[0].y() == awj::test::rel(u).epsilon(0.01));
   // the plane has moved along itself; the grain stayed on it
-  CHECK(s.pose_of_wall(belt).translation_m.x() == doctest::Approx(u * s.time_s()).epsilon(1e-9));
+  CHECK(s.pose_of_wall(belt).translation_m.x() == awj::test::rel(u * s.time_s()).epsilon(1e-9));
   CHECK(std::abs(s.positions()[0].z() - (R - d0)) < 0.1 * d0);
   CHECK_THROWS_AS(s.set_wall_motion(3, {}), awj::invalid_argument);
   s.set_wall_motion(belt, {});
@@ -508,7 +510,7 @@ TEST_CASE("dem: cylinder walls: a grain inside a tube and one outside a rod boun
     CHECK(ev.normal_speed_m_s == doctest::Approx(v).epsilon(1e-3));
     CHECK(ev.tangential_speed_m_s == doctest::Approx(5).epsilon(1e-3));
     CHECK(ev.angle_rad == doctest::Approx(std::atan2(v, 5.0)).epsilon(1e-3));
-    CHECK(ev.position_m.head<2>().norm() == doctest::Approx(Rc).epsilon(1e-9));
+    CHECK(ev.position_m.head<2>().norm() == awj::test::rel(Rc).epsilon(1e-9));
     // rebounds with the restitution (frictionless: the axial speed is kept)
     CHECK(s.velocities()[0].x() / -vx == doctest::Approx(0.8).epsilon(0.01));
     CHECK(s.velocities()[0].z() == doctest::Approx(5).epsilon(1e-9));
@@ -541,7 +543,7 @@ TEST_CASE("dem: mesh wall: shared edges and vertices count once - no gaps betwee
     s.add_wall(dem::MeshWall(m));
     s.add_grain(where + vec3(0, 0, R - d), vec3::Zero(), R, rho);
     s.compute_forces(0);
-    CHECK(s.forces()[0].z() == doctest::Approx(f_hertz).epsilon(1e-9));
+    CHECK(s.forces()[0].z() == awj::test::rel(f_hertz).epsilon(1e-9));
     CHECK(s.forces()[0].head<2>().norm() < 1e-9 * f_hertz);
     REQUIRE(s.impacts().size() == 1);
     CHECK(s.impacts()[0].region == 1);
@@ -571,8 +573,8 @@ TEST_CASE("dem: mesh wall: shared edges and vertices count once - no gaps betwee
     s.add_wall(dem::MeshWall(c));
     s.add_grain(vec3(R - d, 0.1e-3, R - d), vec3::Zero(), R, rho);
     s.compute_forces(0);
-    CHECK(s.forces()[0].x() == doctest::Approx(f_hertz).epsilon(1e-9));
-    CHECK(s.forces()[0].z() == doctest::Approx(f_hertz).epsilon(1e-9));
+    CHECK(s.forces()[0].x() == awj::test::rel(f_hertz).epsilon(1e-9));
+    CHECK(s.forces()[0].z() == awj::test::rel(f_hertz).epsilon(1e-9));
     CHECK(s.impacts().size() == 2);
   }
 }
