@@ -4,6 +4,8 @@
 #include <awj/fem.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::fem;
 
@@ -138,7 +140,7 @@ TEST_CASE("fem: the energy balance books the work of external forces and prescri
     for (int k = 0; k < 200; ++k) s.step(dt);
     MESSAGE("work " << s.external_work_J() << " J, KE " << s.kinetic_energy_J() << " J, balance error " << s.energy_balance_error_J() << " J");
     CHECK(s.external_work_J() > 0);
-    CHECK(s.kinetic_energy_J() == doctest::Approx(s.external_work_J()).epsilon(1e-5));
+    CHECK(s.kinetic_energy_J() == awj::test::rel(s.external_work_J()).epsilon(1e-5));
     CHECK(std::abs(s.energy_balance_error_J()) < 1e-5 * s.external_work_J());
   }
   SUBCASE("a bar stretched by a prescribed end velocity: the work goes into kinetic and internal energy") {
@@ -208,7 +210,7 @@ TEST_CASE("fem: instability detection names the element and the limit") {
     // has w^2 = 4 (3 lambda + 2 G) / (rho h^2), so dt = 2 / w = sqrt((1 - nu) / (1 + nu)) h / c_p,
     // 0.734 of the transit time h / c_p at the dilatational 6001 m/s; the viscous hourglass
     // control (kappa 0.1) shortens it by its damping ratio, 0.5 % here: 1 % bound
-    CHECK(lim == doctest::Approx(std::sqrt((1 - nu) / (1 + nu)) * 1e-3 / 6001.0).epsilon(0.01));
+    CHECK(lim == awj::test::rel(std::sqrt((1 - nu) / (1 + nu)) * 1e-3 / 6001.0).epsilon(0.01));
     CHECK(lim < std::sqrt((1 - nu) / (1 + nu)) * 1e-3 / 6001.0);
     try {
       s.step(1.01 * lim);
@@ -222,7 +224,7 @@ TEST_CASE("fem: instability detection names the element and the limit") {
     solver_options o;
     o.bound = step_bound::face_length;
     auto f = make_bar(10e-3, 10, 1e-3, 1, o);
-    CHECK(f.transit_limit_s() == doctest::Approx(1e-3 / 6001.0).epsilon(0.002));
+    CHECK(f.transit_limit_s() == awj::test::rel(1e-3 / 6001.0).epsilon(0.002));
   }
   SUBCASE("a negative Jacobian") {
     // one 1 mm element: face x = 0 fixed, face x = 1 mm driven at 1e4 m/s toward it, so that

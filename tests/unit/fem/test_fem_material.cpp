@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::fem;
 
@@ -251,7 +253,7 @@ TEST_CASE("fem: Johnson-Cook 1985 failure strain falls with triaxiality (4340 co
   // uniaxial tension (1/3): 0.05 + 3.44 exp(-2.12 / 3) = 1.745
   CHECK(d.failure_strain(1.0 / 3.0, 1.0, 293.15) == doctest::Approx(0.05 + 3.44 * std::exp(-2.12 / 3.0)));
   CHECK(d.failure_strain(1.0, 1.0, 293.15) < d.failure_strain(0.5, 1.0, 293.15));
-  CHECK(d.increment(0.1, 1.0 / 3.0, 1.0, 293.15) == doctest::Approx(0.1 / d.failure_strain(1.0 / 3.0, 1.0, 293.15)));
+  CHECK(d.increment(0.1, 1.0 / 3.0, 1.0, 293.15) == awj::test::rel(0.1 / d.failure_strain(1.0 / 3.0, 1.0, 293.15)));
 }
 
 namespace {
@@ -328,7 +330,7 @@ TEST_CASE("fem: the Johnson-Cook 1985 failure strain follows eq. (1) in its rate
           CAPTURE(T);
           CAPTURE(triax);
           CHECK(d.failure_strain(triax, rate, T) == doctest::Approx(jc1985_failure_strain(p, triax, rate, T)).epsilon(1e-12));
-          CHECK(d.increment(0.01, triax, rate, T) == doctest::Approx(0.01 / jc1985_failure_strain(p, triax, rate, T)).epsilon(1e-12));
+          CHECK(d.increment(0.01, triax, rate, T) == awj::test::rel(0.01 / jc1985_failure_strain(p, triax, rate, T)).epsilon(1e-12));
         }
   }
   // the rate and temperature terms on their own: ratios of eq. (1) at one triaxiality

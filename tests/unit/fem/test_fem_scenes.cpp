@@ -6,6 +6,8 @@
 #include <awj/fem/taylor_bar.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::fem;
 
@@ -122,11 +124,11 @@ TEST_CASE("fem: erosion deletes failed elements and books their volume - mass an
       dead_volume += s.reference_volume_m3(e);
     }
   CHECK(dead == er.elements);
-  CHECK(er.volume_m3 == doctest::Approx(dead_volume).epsilon(1e-12));
-  CHECK(er.mass_kg == doctest::Approx(rho0 * dead_volume).epsilon(1e-12));
+  CHECK(er.volume_m3 == awj::test::rel(dead_volume).epsilon(1e-12));
+  CHECK(er.mass_kg == awj::test::rel(rho0 * dead_volume).epsilon(1e-12));
   CHECK(er.kinetic_energy_J > 0);
   CHECK(er.internal_energy_J > 0);
-  CHECK(s.total_mass_kg() == doctest::Approx(m0).epsilon(1e-14));
+  CHECK(s.total_mass_kg() == awj::test::rel(m0).epsilon(1e-14));
   CHECK(s.momentum_kg_m_s().norm() < 1e-10 * pscale);
   // a plastic run with erosion closes the energy balance (kinetic + internal + hourglass + what
   // erosion removed, no external work) within the solver's default 5 % (it would have thrown)

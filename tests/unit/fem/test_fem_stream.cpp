@@ -7,6 +7,8 @@
 #include <awj/fem/plate_stream.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::fem;
 
@@ -153,14 +155,14 @@ TEST_CASE("fem: core-graded coordinates have a uniform core and sizes growing fr
   const auto x = core_graded_coordinates(10e-3, 1.12e-3, 28, 6);
   REQUIRE(x.size() == 41);
   CHECK(x.front() == 0.0);
-  CHECK(x.back() == doctest::Approx(10e-3).epsilon(1e-14));
+  CHECK(x.back() == awj::test::rel(10e-3).epsilon(1e-14));
   const real h = 1.12e-3 / 28;
-  for (std::size_t i = 6; i < 34; ++i) CHECK(x[i + 1] - x[i] == doctest::Approx(h).epsilon(1e-9));
+  for (std::size_t i = 6; i < 34; ++i) CHECK(x[i + 1] - x[i] == awj::test::rel(h).epsilon(1e-9));
   for (std::size_t i = 34; i + 1 < x.size(); ++i) CHECK(x[i + 1] - x[i] > x[i] - x[i - 1]);
-  for (std::size_t i = 0; i < 20; ++i) CHECK(x[i + 1] - x[i] == doctest::Approx(x[40 - i] - x[39 - i]).epsilon(1e-9));
+  for (std::size_t i = 0; i < 20; ++i) CHECK(x[i + 1] - x[i] == awj::test::rel(x[40 - i] - x[39 - i]).epsilon(1e-9));
   CHECK_THROWS_AS(core_graded_coordinates(1e-3, 0.9e-3, 10, 6), awj::invalid_argument);  // outer cells smaller than the core's
   const real r = geometric_ratio_for(2e-3, 40e-6, 10);
   real sum = 0, t = 40e-6;
   for (int k = 0; k < 10; ++k, t *= r) sum += t;
-  CHECK(sum == doctest::Approx(2e-3).epsilon(1e-10));
+  CHECK(sum == awj::test::rel(2e-3).epsilon(1e-10));
 }
