@@ -6,6 +6,8 @@
 #include <awj/geometry.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using geometry::Nozzle;
 using geometry::NozzleParams;
@@ -199,18 +201,18 @@ TEST_CASE("geometry: nozzle axial positions and the inlet's frame are exposed") 
   const auto nz = geometry::make_nozzle(p);
   const double cone_len = (2.5e-3 - 0.51e-3) / std::tan(units::deg(30));
   CHECK(nz.z_orifice_inlet_m == 0.0);
-  CHECK(nz.z_chamber_top_m == doctest::Approx(1e-3));
-  CHECK(nz.z_chamber_bottom_m == doctest::Approx(11e-3));
-  CHECK(nz.z_tube_start_m == doctest::Approx(11e-3 + cone_len));
-  CHECK(nz.z_exit_m == doctest::Approx(11e-3 + cone_len + 76.2e-3));
+  CHECK(nz.z_chamber_top_m == awj::test::rel(1e-3));
+  CHECK(nz.z_chamber_bottom_m == awj::test::rel(11e-3));
+  CHECK(nz.z_tube_start_m == awj::test::rel(11e-3 + cone_len));
+  CHECK(nz.z_exit_m == awj::test::rel(11e-3 + cone_len + 76.2e-3));
   CHECK(nz.inlet_direction.norm() == doctest::Approx(1.0));
   CHECK(nz.inlet_direction.z() > 0);  // grains enter downstream
   CHECK(nz.inlet_direction.x() < 0);  // toward the axis
   CHECK(std::acos(nz.inlet_direction.z()) == doctest::Approx(p.inlet_angle_rad));
   // the outer centre is on the inlet axis, inlet_length_m from the wall piercing point
-  CHECK((nz.inlet_outer_centre_m - nz.inlet_wall_centre_m).norm() == doctest::Approx(p.inlet_length_m));
+  CHECK((nz.inlet_outer_centre_m - nz.inlet_wall_centre_m).norm() == awj::test::rel(p.inlet_length_m));
   CHECK(((nz.inlet_wall_centre_m - nz.inlet_outer_centre_m).normalized() - nz.inlet_direction).norm() < 1e-12);
-  CHECK(nz.inlet_wall_centre_m.z() == doctest::Approx(1e-3 + p.inlet_centre_depth_m));
+  CHECK(nz.inlet_wall_centre_m.z() == awj::test::rel(1e-3 + p.inlet_centre_depth_m));
   // the grain_inlet cap faces have their centroids on the outer disc
   for (index_t f = 0; f < nz.mesh.num_faces(); ++f)
     if (nz.mesh.region_of(f) == Nozzle::grain_inlet) {
@@ -232,7 +234,7 @@ TEST_CASE("geometry: nozzle other valid geometries are watertight too" * doctest
     const auto t = geometry::check_topology(nz.mesh);
     INFO("case " << c);
     CHECK(t.ok());
-    CHECK(nz.mesh.signed_volume() == doctest::Approx(exact(p).volume()).epsilon(0.05));
+    CHECK(nz.mesh.signed_volume() == awj::test::rel(exact(p).volume()).epsilon(0.05));
   }
 }
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using geometry::parse_stl;
 
@@ -48,8 +50,8 @@ TEST_CASE("geometry: STL ASCII round trip of the nozzle is exact and keeps the r
   CHECK(m.region_names == nz.mesh.region_names);
   // faces come back grouped by region (one solid per region): compare as multisets per region
   for (int r = 0; r < geometry::Nozzle::num_regions; ++r)
-    CHECK(geometry::region_area_m2(m, r) == doctest::Approx(geometry::region_area_m2(nz.mesh, r)).epsilon(1e-14));
-  CHECK(m.signed_volume() == doctest::Approx(nz.mesh.signed_volume()).epsilon(1e-13));  // %.17g: exact doubles
+    CHECK(geometry::region_area_m2(m, r) == awj::test::rel(geometry::region_area_m2(nz.mesh, r)).epsilon(1e-14));
+  CHECK(m.signed_volume() == awj::test::rel(nz.mesh.signed_volume()).epsilon(1e-13));  // %.17g: exact doubles
   CHECK(geometry::check_topology(m).ok());
 }
 
