@@ -3,6 +3,8 @@
 #include <awj/core/units.hpp>
 #include <awj/models/jet_speed.hpp>
 
+#include "../approx.hpp"
+
 using namespace awj;
 
 // docs/reference-data.md, "Jet speed from pressure": ideal (Cv = 1) speeds with rho0 = 998.2,
@@ -28,5 +30,5 @@ TEST_CASE("models: jet speed rejects bad input by name") {
   // mass flow = Cd * area * rho0 * v: linear in Cd and in the orifice area.
   const double m1 = models::orifice_mass_flow_kg_s(units::MPa(360), units::mm(0.33), 0.7);
   CHECK(models::orifice_mass_flow_kg_s(units::MPa(360), units::mm(0.66), 0.7) == doctest::Approx(4 * m1));
-  CHECK(models::orifice_mass_flow_kg_s(units::MPa(360), units::mm(0.33), 0.35) == doctest::Approx(m1 / 2));
+  CHECK(models::orifice_mass_flow_kg_s(units::MPa(360), units::mm(0.33), 0.35) == awj::test::rel(m1 / 2));
 }

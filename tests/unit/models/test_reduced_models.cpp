@@ -7,6 +7,8 @@
 #include <awj/wear/finnie1960.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 
 namespace {
@@ -65,7 +67,7 @@ TEST_CASE("models: grain ODE conserves momentum and keeps the grains behind the 
   const double ma = in.abrasive_mass_flow_kg_s, mw = in.water_mass_flow_kg_s;
   const double p0 = mw * in.water_speed_m_s + ma * in.initial_grain_speed_m_s;
   REQUIRE(r.x_m.size() == 201);
-  CHECK(r.x_m.back() == doctest::Approx(in.tube_length_m));
+  CHECK(r.x_m.back() == awj::test::rel(in.tube_length_m));
   for (std::size_t i = 0; i < r.x_m.size(); ++i) {
     // m_w v + m_a u is an exact invariant of the ODE; the integrator keeps it to round-off
     // times the tolerance (1e-10 relative).
@@ -100,8 +102,8 @@ TEST_CASE("models: Momber force gives the study's stagnation pressure and the Ya
   const double d = units::mm(1.02);
   const double F = models::momber_impact_force_N(998.2, d, 600.0);
   CHECK(F / (units::pi * d * d / 4.0) == doctest::Approx(179.676e6).epsilon(1e-6));
-  CHECK(models::yanaida_radius_m(d, 0.05, units::mm(4)) == doctest::Approx(0.51e-3 + 0.2e-3));
-  CHECK(models::yanaida_radius_m(d, 0.05, 0.0) == doctest::Approx(0.51e-3));
+  CHECK(models::yanaida_radius_m(d, 0.05, units::mm(4)) == awj::test::rel(0.51e-3 + 0.2e-3));
+  CHECK(models::yanaida_radius_m(d, 0.05, 0.0) == awj::test::rel(0.51e-3));
   CHECK_THROWS_AS(models::yanaida_radius_m(d, 0.05, -1.0), awj::invalid_argument);
 }
 
@@ -129,16 +131,17 @@ TEST_CASE("models: Finnie-Bitter erosion law follows Finnie's angle function and
   CHECK(models::FinnieBitter::finnie_angle_function(0.5 * std::atan(2.0 / 3.0)) == doctest::Approx(0.3027756377));
   const double a3 = std::atan(1.0 / 3.0);
   CHECK(models::FinnieBitter::finnie_angle_function(a3 - 1e-9) == doctest::Approx(models::FinnieBitter::finnie_angle_function(a3 + 1e-9)));
-  // normal impact: Finnie removes nothing, Bitter m v^2 / (2 eps).
-  CHECK(w.cutting_volume(m, v, units::pi / 2) == doctest::Approx(0.0).epsilon(1e-20));
-  CHECK(w.volume_removed(m, v, units::pi / 2) == doctest::Approx(m * v * v / (2 * 2e9)));
+  // normal impact: Finnie removes nothing (to the round-off of cos(pi/2): 1e-20 m^3, against the
+  // 6e-11 m^3 that Bitter removes), Bitter m v^2 / (2 eps).
+  CHECK(std::abs(w.cutting_volume(m, v, units::pi / 2)) <= 1e-20);
+  CHECK(w.volume_removed(m, v, units::pi / 2) == awj::test::rel(m * v * v / (2 * 2e9)));
   // linear in the mass, quadratic in the speed
-  CHECK(w.volume_removed(2 * m, v, 0.3) == doctest::Approx(2 * w.volume_removed(m, v, 0.3)));
-  CHECK(w.volume_removed(m, 2 * v, 0.3) == doctest::Approx(4 * w.volume_removed(m, v, 0.3)));
+  CHECK(w.volume_removed(2 * m, v, 0.3) == awj::test::rel(2 * w.volume_removed(m, v, 0.3)));
+  CHECK(w.volume_removed(m, 2 * v, 0.3) == awj::test::rel(4 * w.volume_removed(m, v, 0.3)));
   // the Hutchings-ratio variant keeps a third of the cutting peak at normal incidence
   const auto h = models::FinnieBitter::c45_hutchings_ratio();
   const double peak = h.cutting_volume(m, v, 0.5 * std::atan(2.0 / 3.0));
-  CHECK(h.volume_removed(m, v, units::pi / 2) == doctest::Approx(peak / 3.0));
+  CHECK(h.volume_removed(m, v, units::pi / 2) == awj::test::rel(peak / 3.0));
   CHECK_THROWS_WITH_AS(models::FinnieBitter(-1.0, 1e9), doctest::Contains("flow_stress_Pa"), awj::invalid_argument);
 }
 
@@ -156,15 +159,15 @@ TEST_CASE("models: repeated impacts spend exactly the grain's kinetic energy and
     REQUIRE(r >= 0.0);
     REQUIRE(r < 1.0);
     const double Qc = one.cutting_volume(m, v, a) / (1 - r), Qd = one.deformation_volume(m, v, a) / (1 - r);
-    CHECK(rep.volume_removed(m, v, a) == doctest::Approx(Qc + Qd).epsilon(1e-12));
-    CHECK(p * Qd + 4 * p * Qc == doctest::Approx(0.5 * m * v * v).epsilon(1e-12));
+    CHECK(rep.volume_removed(m, v, a) == awj::test::rel(Qc + Qd).epsilon(1e-12));
+    CHECK(p * Qd + 4 * p * Qc == awj::test::rel(0.5 * m * v * v).epsilon(1e-12));
   }
   // Grazing: one impact removes ~ m v^2 2a / (8p) -> 0 but costs ~2a of the energy, so the series
   // tends to m v^2 / (8p); the relative error is ~a/2 (5e-6 at a = 1e-5).
-  CHECK(rep.volume_removed(m, v, 1e-5) == doctest::Approx(m * v * v / (8 * p)).epsilon(1e-4));
+  CHECK(rep.volume_removed(m, v, 1e-5) == awj::test::rel(m * v * v / (8 * p)).epsilon(1e-4));
   CHECK(std::isfinite(rep.volume_removed(m, v, 0.0)));
   // Normal impact keeps nothing (r = 0): one impact is all.
-  CHECK(rep.volume_removed(m, v, units::pi / 2) == doctest::Approx(one.volume_removed(m, v, units::pi / 2)).epsilon(1e-12));
+  CHECK(rep.volume_removed(m, v, units::pi / 2) == awj::test::rel(one.volume_removed(m, v, units::pi / 2)).epsilon(1e-12));
 }
 
 namespace {
@@ -185,7 +188,7 @@ TEST_CASE("models: flat surface under a uniform normal stream loses the wear-law
   // flux * e(v, 90 deg) per kg, so the volume removed per unit length over the width is exactly
   // the wear law's volume for the mass that fell on it (round-off only).
   const double expected = flux * w.volume_removed(1.0, v, units::pi / 2);
-  for (std::size_t j = 0; j < s.nodes(); j += 7) CHECK(s.depth_m(j) == doctest::Approx(expected).epsilon(1e-12));
+  for (std::size_t j = 0; j < s.nodes(); j += 7) CHECK(s.depth_m(j) == awj::test::rel(expected).epsilon(1e-12));
 }
 
 TEST_CASE("models: inclined plane under a uniform stream recedes by the wear law at its impact angle" * doctest::test_suite("validation")) {
@@ -198,7 +201,7 @@ TEST_CASE("models: inclined plane under a uniform stream recedes by the wear law
   // kerf.hpp); the linear extrapolation at the edges keeps it a plane, so every node agrees.
   const double expected = flux * w.volume_removed(1.0, v, std::atan2(1.0, slope));
   for (std::size_t j = 0; j < s.nodes(); j += 7)
-    CHECK(s.depth_m(j) - slope * (s.y_m(j) + 1e-3) == doctest::Approx(expected).epsilon(1e-9));
+    CHECK(s.depth_m(j) - slope * (s.y_m(j) + 1e-3) == awj::test::rel(expected).epsilon(1e-9));
 }
 
 TEST_CASE("models: inclined plane recedes by the repeated-impact law at its impact angle" * doctest::test_suite("validation")) {
@@ -211,7 +214,7 @@ TEST_CASE("models: inclined plane recedes by the repeated-impact law at its impa
   s.advance([flux](double, double) { return flux; }, v, 0.0, 1.0);
   const double expected = flux * w.volume_removed(1.0, v, std::atan2(1.0, slope));
   for (std::size_t j = 0; j < s.nodes(); j += 7)
-    CHECK(s.depth_m(j) - slope * (s.y_m(j) + 1e-3) == doctest::Approx(expected).epsilon(1e-9));
+    CHECK(s.depth_m(j) - slope * (s.y_m(j) + 1e-3) == awj::test::rel(expected).epsilon(1e-9));
 }
 
 TEST_CASE("models: linear speed loss on a flat surface follows the analytic depth" * doctest::test_suite("validation")) {
@@ -224,7 +227,7 @@ TEST_CASE("models: linear speed loss on a flat surface follows the analytic dept
   s.advance([M](double, double) { return M; }, v0, 0.0, 1.0);
   const double c = 1.0 / (2 * eps), L = v0 / beta;
   const double expected = L * (1.0 - 1.0 / (1.0 + c * beta * v0 * M));
-  CHECK(s.depth_m(s.nodes() / 2) == doctest::Approx(expected).epsilon(2e-3));
+  CHECK(s.depth_m(s.nodes() / 2) == awj::test::rel(expected).epsilon(2e-3));
 }
 
 TEST_CASE("models: kerf height field converges under grid refinement (first order)" * doctest::test_suite("validation")) {
@@ -290,7 +293,7 @@ TEST_CASE("models: exponential speed loss on a flat surface follows the analytic
       models::FinnieBitter(1e9, eps), {}, models::ExponentialSpeedLoss(lambda), small_grid());
   s.advance([M](double, double) { return M; }, v0, 0.0, 1.0);
   const double c = 1.0 / (2 * eps);
-  CHECK(s.depth_m(s.nodes() / 2) == doctest::Approx(0.5 * lambda * std::log(1 + 2 * c * v0 * v0 * M / lambda)).epsilon(2e-3));
+  CHECK(s.depth_m(s.nodes() / 2) == awj::test::rel(0.5 * lambda * std::log(1 + 2 * c * v0 * v0 * M / lambda)).epsilon(2e-3));
 }
 
 TEST_CASE("models: a non-finite erosion raises instability_error and never a silent NaN" * doctest::test_suite("validation")) {
