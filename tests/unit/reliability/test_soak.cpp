@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "../approx.hpp"
 #include "scenes.hpp"
 
 using namespace rel;
@@ -75,7 +76,7 @@ TEST_CASE("reliability: soak - the coupled nozzle case and an SPH jet over thous
       while (next->sim->steps() < run->sim->steps()) next->sim->step();
       ++restarts;
       const grain_books a = books(*next), r = books(ref);
-      CHECK(a.injected == doctest::Approx(a.present + a.exited + a.lost).epsilon(1e-12));
+      CHECK(a.injected == awj::test::rel(a.present + a.exited + a.lost).epsilon(1e-12));
       CHECK(a.ke == r.ke);
       CHECK(a.momentum == r.momentum);
       CHECK(same_state(*next, ref));
@@ -100,7 +101,7 @@ TEST_CASE("reliability: soak - the coupled nozzle case and an SPH jet over thous
       auto next = std::make_unique<WSim>(sph_jet(), none{}, none{});
       next->load_checkpoint(dir / "water.ckpt");
       const water_books a = books(next->sph()), r = books(ref.sph());
-      CHECK(a.initial + a.injected == doctest::Approx(a.present + a.removed).epsilon(1e-12));
+      CHECK(a.initial + a.injected == awj::test::rel(a.present + a.removed).epsilon(1e-12));
       CHECK(a.ke == r.ke);
       CHECK(a.momentum == r.momentum);
       CHECK(same_state(next->sph(), ref.sph()));
