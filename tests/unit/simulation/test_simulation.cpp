@@ -4,6 +4,8 @@
 #include <awj/simulation.hpp>
 #include <vector>
 
+#include "../approx.hpp"
+
 using namespace awj;
 
 namespace {
@@ -99,8 +101,8 @@ TEST_CASE("simulation: observers are called at the start, at each interval and a
   sim.run(0.0101, [&](const auto& s) { times.push_back(s.time_s()); }, 0.005);
   REQUIRE(times.size() == 4);
   CHECK(times[0] == 0.0);
-  CHECK(times[1] == doctest::Approx(0.005));
-  CHECK(times[2] == doctest::Approx(0.010));
+  CHECK(times[1] == awj::test::rel(0.005));
+  CHECK(times[2] == awj::test::rel(0.010));
   CHECK(times[3] >= 0.0101);
   CHECK_THROWS_AS(sim.run(1.0, [](const auto&) {}, 0.0), invalid_argument);
 }
@@ -118,7 +120,7 @@ TEST_CASE("coupling: Schiller-Naumann drag tends to Stokes drag 3 pi mu d w at l
   const vec3 f = coupling::SchillerNaumann{}.force_N(s, w);
   const real stokes = 3 * units::pi * 1.0e-3 * 180e-6 * 1e-4;
   // The correction is 1 + 0.15 Re^0.687 = 1.0096 at Re = 0.018; allow exactly that.
-  CHECK(f.x() == doctest::Approx(stokes * (1 + 0.15 * std::pow(0.0179676, 0.687))).epsilon(1e-6));
+  CHECK(f.x() == awj::test::rel(stokes * (1 + 0.15 * std::pow(0.0179676, 0.687))).epsilon(1e-6));
   CHECK(f.y() == 0.0);
   CHECK(coupling::SchillerNaumann::drag_coefficient(2000) == 0.44);
 }
@@ -157,13 +159,13 @@ TEST_CASE("simulation: a subcycled component takes sub-steps of its own limit in
   slow.dt_limit = 3.5e-4;
   Simulation sim(slow, subcycled<held_body>(fast, 8), none{});
   const real dt = sim.step();
-  CHECK(dt == doctest::Approx(3.5e-4).epsilon(1e-15));  // the slow component bounds it (8 x 1e-4 is more)
+  CHECK(dt == awj::test::rel(3.5e-4).epsilon(1e-15));  // the slow component bounds it (8 x 1e-4 is more)
   CHECK(sim.dem().last_substeps() == 4);                  // ceil(3.5e-4 / 1e-4)
   CHECK(sim.dem().steps == 4);
-  CHECK(sim.dem().v == doctest::Approx(2 * 3.5e-4).epsilon(1e-12));  // impulse F dt, as without sub-cycling
-  CHECK(sim.dem().time_s() == doctest::Approx(3.5e-4).epsilon(1e-12));
+  CHECK(sim.dem().v == awj::test::rel(2 * 3.5e-4).epsilon(1e-12));  // impulse F dt, as without sub-cycling
+  CHECK(sim.dem().time_s() == awj::test::rel(3.5e-4).epsilon(1e-12));
   // with one sub-step allowed the fast component bounds the global step again
   Simulation one(slow, subcycled<held_body>(fast, 1), none{});
-  CHECK(one.step() == doctest::Approx(1e-4).epsilon(1e-15));
+  CHECK(one.step() == awj::test::rel(1e-4).epsilon(1e-15));
   CHECK_THROWS_AS(subcycled<held_body>(fast, 0), awj::invalid_argument);
 }
