@@ -11,6 +11,8 @@
 #include <omp.h>
 #endif
 
+#include "../approx.hpp"
+
 using namespace awj;
 using awj::dem::elastic_material;
 using awj::dem::HertzMindlin;
@@ -90,8 +92,8 @@ TEST_CASE("wear: a grain pressed onto a plate and sliding at constant speed wear
       CHECK(r.grain_id == 0);
       CHECK(r.face >= 0);
       // the load is F at every step: the mean over the distance and over time are F
-      CHECK(r.normal_force_N == doctest::Approx(F).epsilon(1e-12));
-      CHECK(r.normal_impulse_N_s == doctest::Approx(F * (r.end_time_s - r.start_time_s)).epsilon(1e-12));
+      CHECK(r.normal_force_N == awj::test::rel(F).epsilon(1e-12));
+      CHECK(r.normal_impulse_N_s == awj::test::rel(F * (r.end_time_s - r.start_time_s)).epsilon(1e-12));
       total_s += r.sliding_distance_m;
       total_J += r.normal_impulse_N_s;
     }
@@ -99,12 +101,12 @@ TEST_CASE("wear: a grain pressed onto a plate and sliding at constant speed wear
     for (std::size_t q = 1; q < slides.size(); ++q) CHECK(slides[q].start_time_s == slides[q - 1].end_time_s);
     CHECK(slides.front().start_time_s == 0.0);
     CHECK(slides.back().end_time_s == T);
-    CHECK(total_s == doctest::Approx(path).epsilon(1e-12));
-    CHECK(total_J == doctest::Approx(F * T).epsilon(1e-12));
+    CHECK(total_s == awj::test::rel(path).epsilon(1e-12));
+    CHECK(total_J == awj::test::rel(F * T).epsilon(1e-12));
     // the wear map: Archard on every face
     wear::WearMap<wear::Archard> map(plate(nq, dx), wear::Archard(k, H));
     map.add_all(slides);
-    CHECK(map.total_volume_m3() == doctest::Approx(k * F * v * T / H).epsilon(1e-12));
+    CHECK(map.total_volume_m3() == awj::test::rel(k * F * v * T / H).epsilon(1e-12));
     real worst = 0;
     int faces_worn = 0;
     for (int i = 0; i < nq; ++i) {
@@ -178,8 +180,8 @@ TEST_CASE("wear: a sphere launched onto a plate slides v0^2 / (7 mu g) and wears
   const real G = glass.shear_modulus_Pa(), G_star = 1 / (2 * (2 - 0.2) / G);  // 1/G* = (2 - nu)/G + (2 - nu)/G
   const real kt = 8 * G_star * std::sqrt(R * d);
   const real bound = 4 * mu * m * g / kt / slid + 3.5 * mu * g * dt * dt / slid;
-  CHECK(total_s == doctest::Approx(slid).epsilon(bound));
-  CHECK(map.total_volume_m3() == doctest::Approx(k * m * v0 * v0 / (7 * mu * H)).epsilon(bound));
+  CHECK(total_s == awj::test::rel(slid).epsilon(bound));
+  CHECK(map.total_volume_m3() == awj::test::rel(k * m * v0 * v0 / (7 * mu * H)).epsilon(bound));
   MESSAGE("slid " << total_s << " m against " << slid << " m: relative error " << total_s / slid - 1 << ", bound " << bound);
   // the worn faces are the ones the contact point slid over: x from 0.3 mm to 0.3 mm + the
   // centre's travel while sliding, v0 t_s - mu g t_s^2 / 2 = (12/49) v0^2 / (mu g) (the contact

@@ -14,6 +14,8 @@
 #include <omp.h>
 #endif
 
+#include "../approx.hpp"
+
 using namespace awj;
 using awj::units::deg;
 
@@ -105,11 +107,11 @@ TEST_CASE("wear: Finnie the two branches meet at tan a = 1/3 and the law is zero
   const wear::Finnie1960 s(p);
   for (double adeg : {5.0, 10.0, 16.85, 18.0}) {
     const double a = deg(adeg);
-    CHECK(s.volume_m3(hit(m, v, a)) == doctest::Approx(m * v * v / (8 * p) * (std::sin(2 * a) - 3 * std::pow(std::sin(a), 2))).epsilon(1e-13));
+    CHECK(s.volume_m3(hit(m, v, a)) == awj::test::rel(m * v * v / (8 * p) * (std::sin(2 * a) - 3 * std::pow(std::sin(a), 2))).epsilon(1e-13));
   }
   for (double adeg : {19.0, 30.0, 60.0, 89.0}) {
     const double a = deg(adeg);
-    CHECK(s.volume_m3(hit(m, v, a)) == doctest::Approx(m * v * v / (24 * p) * std::pow(std::cos(a), 2)).epsilon(1e-13));
+    CHECK(s.volume_m3(hit(m, v, a)) == awj::test::rel(m * v * v / (24 * p) * std::pow(std::cos(a), 2)).epsilon(1e-13));
   }
 }
 
@@ -117,9 +119,9 @@ TEST_CASE("wear: Finnie Q scales with m v^2 / p") {
   const double a = deg(25);
   const wear::Finnie1960 l1(1e9), l2(4e9);
   const double q = l1.volume_m3(hit(1e-8, 100, a));
-  CHECK(l1.volume_m3(hit(3e-8, 100, a)) == doctest::Approx(3 * q).epsilon(1e-14));
-  CHECK(l1.volume_m3(hit(1e-8, 250, a)) == doctest::Approx(6.25 * q).epsilon(1e-14));
-  CHECK(l2.volume_m3(hit(1e-8, 100, a)) == doctest::Approx(q / 4).epsilon(1e-14));
+  CHECK(l1.volume_m3(hit(3e-8, 100, a)) == awj::test::rel(3 * q).epsilon(1e-14));
+  CHECK(l1.volume_m3(hit(1e-8, 250, a)) == awj::test::rel(6.25 * q).epsilon(1e-14));
+  CHECK(l2.volume_m3(hit(1e-8, 100, a)) == awj::test::rel(q / 4).epsilon(1e-14));
   CHECK_THROWS_AS(wear::Finnie1960(-1.0), invalid_argument);
   CHECK_THROWS_AS(wear::Finnie1960(1e9, 0.0), invalid_argument);
 }
@@ -160,12 +162,12 @@ TEST_CASE("wear: Oka n1 - n2 - k2 - k3 and E90 are Oka 2005's formulas with the 
     CHECK(law.n2() == doctest::Approx(r.n2).epsilon(1e-10));
     CHECK(law.k2() == doctest::Approx(r.k2).epsilon(1e-10));
     CHECK(law.k3() == 0.19);
-    CHECK(law.E90_m3_per_kg(104, 326e-6) == doctest::Approx(r.e90_ref).epsilon(1e-10));
+    CHECK(law.E90_m3_per_kg(104, 326e-6) == awj::test::rel(r.e90_ref).epsilon(1e-10));
     // and the same numbers from the formulas written out here
     CHECK(r.n1 == doctest::Approx(0.71 * std::pow(r.Hv, 0.14)).epsilon(1e-10));
     CHECK(r.n2 == doctest::Approx(2.4 * std::pow(r.Hv, -0.94)).epsilon(1e-10));
     CHECK(r.k2 == doctest::Approx(2.3 * std::pow(r.Hv, 0.038)).epsilon(1e-10));
-    CHECK(r.e90_ref == doctest::Approx(65e-9 * std::pow(r.Hv, -0.12)).epsilon(1e-10));
+    CHECK(r.e90_ref == awj::test::rel(65e-9 * std::pow(r.Hv, -0.12)).epsilon(1e-10));
   }
   // The Ansys Fluent theory guide's example (sand on steel, Hv = 1.8 GPa) lists n1 0.8, n2 1.3,
   // k2 2.35, k3 0.19. n1 = 0.771 and k2 = 2.352 round to the guide's figures; n2 = 1.381 does not
@@ -192,8 +194,8 @@ TEST_CASE("wear: Oka volume of one impact is m g(a) E90 written out from the pap
     return m * e90 * g;
   };
   const wear::Oka2005 law(1.8);
-  CHECK(law.volume_m3(hit(2e-8, 300, deg(30), 180e-6)) == doctest::Approx(1.8593240336e-14).epsilon(1e-10));
-  CHECK(law.E90_m3_per_kg(300, 180e-6) == doctest::Approx(6.5369494360e-7).epsilon(1e-10));
+  CHECK(law.volume_m3(hit(2e-8, 300, deg(30), 180e-6)) == awj::test::rel(1.8593240336e-14).epsilon(1e-10));
+  CHECK(law.E90_m3_per_kg(300, 180e-6) == awj::test::rel(6.5369494360e-7).epsilon(1e-10));
   CHECK(law.angle_function(deg(30)) == doctest::Approx(1.4221649195).epsilon(1e-10));
   // speed and size exponents: doubling D multiplies E90 by 2^0.19 = 1.1407637159; v = 300 m/s
   // against 104 m/s by (300/104)^2.3519505760 = 12.081032083
@@ -206,7 +208,7 @@ TEST_CASE("wear: Oka volume of one impact is m g(a) E90 written out from the pap
           CAPTURE(Hv);
           CAPTURE(adeg);
           const wear::Oka2005 l(Hv);
-          CHECK(l.volume_m3(hit(1.3e-8, v, deg(adeg), D)) == doctest::Approx(reference(Hv, 1.3e-8, v, D, deg(adeg))).epsilon(1e-13));
+          CHECK(l.volume_m3(hit(1.3e-8, v, deg(adeg), D)) == awj::test::rel(reference(Hv, 1.3e-8, v, D, deg(adeg))).epsilon(1e-13));
         }
   // non-default constants are used as given (garnet-like guesses, not data)
   wear::Oka2005::constants c;
@@ -220,7 +222,7 @@ TEST_CASE("wear: Oka volume of one impact is m g(a) E90 written out from the pap
   const double n1 = 0.8 * std::pow(Hv, 0.14), n2 = 2.4 * std::pow(Hv, -0.8), k2 = 2.3 * std::pow(Hv, 0.038);
   const double expect = m * 40e-9 * std::pow(Hv, -0.2) * std::pow(v / 104, k2) * std::pow(D / 326e-6, 0.25) * std::pow(std::sin(a), n1) *
                         std::pow(1 + Hv * (1 - std::sin(a)), n2);
-  CHECK(custom.volume_m3(hit(m, v, a, D)) == doctest::Approx(expect).epsilon(1e-13));
+  CHECK(custom.volume_m3(hit(m, v, a, D)) == awj::test::rel(expect).epsilon(1e-13));
 }
 
 TEST_CASE("wear: Archard volume is linear in load and sliding distance and inverse in hardness") {
@@ -229,14 +231,14 @@ TEST_CASE("wear: Archard volume is linear in load and sliding distance and inver
   e.normal_force_N = 2.0;
   e.sliding_distance_m = 1e-3;
   const double v = law.volume_m3(e);
-  CHECK(v == doctest::Approx(1e-4 * 2.0 * 1e-3 / 15e9).epsilon(1e-14));
+  CHECK(v == awj::test::rel(1e-4 * 2.0 * 1e-3 / 15e9).epsilon(1e-14));
   e.normal_force_N = 6.0;
-  CHECK(law.volume_m3(e) == doctest::Approx(3 * v).epsilon(1e-14));
+  CHECK(law.volume_m3(e) == awj::test::rel(3 * v).epsilon(1e-14));
   e.sliding_distance_m = 5e-3;
-  CHECK(law.volume_m3(e) == doctest::Approx(15 * v).epsilon(1e-14));
+  CHECK(law.volume_m3(e) == awj::test::rel(15 * v).epsilon(1e-14));
   e.normal_force_N = 0;
   CHECK(law.volume_m3(e) == 0.0);
-  CHECK(wear::Archard(1e-4, 30e9).volume_m3({0, 0, 0, 0, 2.0, 1e-3}) == doctest::Approx(v / 2).epsilon(1e-14));
+  CHECK(wear::Archard(1e-4, 30e9).volume_m3({0, 0, 0, 0, 2.0, 1e-3}) == awj::test::rel(v / 2).epsilon(1e-14));
   CHECK_THROWS_AS(wear::Archard(0.0, 1e9), invalid_argument);
 }
 
@@ -261,17 +263,17 @@ TEST_CASE("wear: per-face volumes sum to the events' volumes and depth = volume 
   map.add(ev[0]);
   expected += map.law().volume_m3(wear::to_impact(ev[0]));
   // Round-off: a sum of 5000 positive terms, each with relative error ~1e-16: 1e-12 is ample.
-  CHECK(map.total_volume_m3() == doctest::Approx(expected).epsilon(1e-12));
+  CHECK(map.total_volume_m3() == awj::test::rel(expected).epsilon(1e-12));
   CHECK(batch > 0);
   CHECK(map.total_impacts() == 5001);
   double sum_regions = 0;
   for (const auto& r : map.regions()) sum_regions += r.volume_m3;
-  CHECK(sum_regions == doctest::Approx(expected).epsilon(1e-12));
-  for (index_t f = 0; f < m.num_faces(); ++f) CHECK(map.depth_m(f) == doctest::Approx(map.volume_m3(f) / m.area(f)).epsilon(1e-15));
+  CHECK(sum_regions == awj::test::rel(expected).epsilon(1e-12));
+  for (index_t f = 0; f < m.num_faces(); ++f) CHECK(map.depth_m(f) == awj::test::rel(map.volume_m3(f) / m.area(f)).epsilon(1e-15));
   // The axial profile keeps every face once: its volumes sum to the total too.
   double sum_bins = 0;
   for (const auto& b : map.axial_profile(7)) sum_bins += b.volume_m3;
-  CHECK(sum_bins == doctest::Approx(expected).epsilon(1e-12));
+  CHECK(sum_bins == awj::test::rel(expected).epsilon(1e-12));
   // Events on analytic walls (face -1, the DEM's marker) are skipped and counted.
   ev[5].face = -1;
   const double before = map.total_volume_m3();
@@ -281,7 +283,7 @@ TEST_CASE("wear: per-face volumes sum to the events' volumes and depth = volume 
   // A bad event is refused with its parameter named, and leaves the map unchanged.
   ev[10].face = 1000;
   CHECK_THROWS_WITH_AS(map.add_all(ev), doctest::Contains("wear event face"), invalid_argument);
-  CHECK(map.total_volume_m3() == doctest::Approx(expected).epsilon(1e-12));
+  CHECK(map.total_volume_m3() == awj::test::rel(expected).epsilon(1e-12));
 }
 
 TEST_CASE("wear: a stream of impacts on one face shows up on that face and its region only") {
@@ -305,8 +307,8 @@ TEST_CASE("wear: a stream of impacts on one face shows up on that face and its r
   REQUIRE(r.size() == 2);
   CHECK(r[0].name == "upper");
   CHECK(r[0].volume_m3 == 0.0);
-  CHECK(r[1].volume_m3 == doctest::Approx(100 * map.law().volume_m3(wear::to_impact(e))).epsilon(1e-13));
-  CHECK(r[1].max_depth_m == doctest::Approx(map.depth_m(target)).epsilon(1e-15));
+  CHECK(r[1].volume_m3 == awj::test::rel(100 * map.law().volume_m3(wear::to_impact(e))).epsilon(1e-13));
+  CHECK(r[1].max_depth_m == awj::test::rel(map.depth_m(target)).epsilon(1e-15));
   CHECK(r[1].impacts == 100);
   // The profile: only the bin holding the face's centroid has volume.
   const auto p = map.axial_profile(40);
@@ -352,7 +354,7 @@ TEST_CASE("wear: vertex recession moves a uniformly worn closed wall out by the 
   for (index_t f = 0; f < m.num_faces(); ++f) map.add_volume(f, h * m.area(f));
   const auto w = map.receded_mesh();
   for (std::size_t v = 0; v < w.vertices.size(); ++v)
-    CHECK((w.vertices[v] - m.vertices[v]).norm() == doctest::Approx(h).epsilon(1e-12));
+    CHECK((w.vertices[v] - m.vertices[v]).norm() == awj::test::rel(h).epsilon(1e-12));
   // each face moves out by h/sqrt(3): volume (1 + 2h/sqrt 3)^3 exactly for a cube.
   CHECK(w.signed_volume() == doctest::Approx(std::pow(1 + 2 * h / std::sqrt(3.0), 3)).epsilon(1e-12));
   // The same cube with inward normals recedes inward; worn by 1 (more than the half diagonal
@@ -393,10 +395,10 @@ TEST_CASE("wear: impacts on one nozzle tube face show up in the tube region and 
   map.add_all(ev);
   const auto r = map.regions();
   for (int i = 0; i < geometry::Nozzle::num_regions; ++i) {
-    if (i == geometry::Nozzle::tube) CHECK(r[static_cast<std::size_t>(i)].volume_m3 == doctest::Approx(map.total_volume_m3()).epsilon(1e-15));
+    if (i == geometry::Nozzle::tube) CHECK(r[static_cast<std::size_t>(i)].volume_m3 == awj::test::rel(map.total_volume_m3()).epsilon(1e-15));
     else CHECK(r[static_cast<std::size_t>(i)].volume_m3 == 0.0);
   }
-  CHECK(r[geometry::Nozzle::tube].max_depth_m == doctest::Approx(map.total_volume_m3() / nz.mesh.area(target)).epsilon(1e-13));
+  CHECK(r[geometry::Nozzle::tube].max_depth_m == awj::test::rel(map.total_volume_m3() / nz.mesh.area(target)).epsilon(1e-13));
   // along the axis (cone and tube only): one bin of 1 mm holds it, at z = 40 mm
   const auto p = map.axial_profile(static_cast<int>(std::round((nz.z_exit_m - nz.z_chamber_bottom_m) * 1e3)),
                                    {geometry::Nozzle::cone, geometry::Nozzle::tube}, vec3(0, 0, 1), vec3::Zero(), nz.z_chamber_bottom_m, nz.z_exit_m);
@@ -440,15 +442,15 @@ TEST_CASE("wear: the deepest band is the axial band of largest mean depth and po
     const auto b = map.deepest_band(w, walls);
     // round-off: the band's sums and the brute force's add the same few tens of positive terms in
     // another order (relative error ~1e-15); 1e-12 leaves room and no room for another band
-    CHECK(b.mean_depth_m == doctest::Approx(best).epsilon(1e-12));
-    CHECK(b.z_lo_m == doctest::Approx(best_z).epsilon(1e-12));
-    CHECK(b.z_hi_m - b.z_lo_m == doctest::Approx(w).epsilon(1e-12));
+    CHECK(b.mean_depth_m == awj::test::rel(best).epsilon(1e-12));
+    CHECK(b.z_lo_m == awj::test::rel(best_z).epsilon(1e-12));
+    CHECK(b.z_hi_m - b.z_lo_m == awj::test::rel(w).epsilon(1e-12));
     double a = 0, v = 0;
     long long faces = 0;
     for (index_t j = 0; j < m.num_faces(); ++j)
       if (taken(j) && m.centroid(j).z() >= b.z_lo_m && m.centroid(j).z() <= b.z_hi_m) a += m.area(j), v += map.volume_m3(j), ++faces;
-    CHECK(b.area_m2 == doctest::Approx(a).epsilon(1e-12));
-    CHECK(b.volume_m3 == doctest::Approx(v).epsilon(1e-12));
+    CHECK(b.area_m2 == awj::test::rel(a).epsilon(1e-12));
+    CHECK(b.volume_m3 == awj::test::rel(v).epsilon(1e-12));
     CHECK(b.faces == faces);
   }
   // (2) the case of the nozzle run: one impact on every face of one tube row at z of about 40 mm,
