@@ -4,6 +4,8 @@
 #include <awj/sph.hpp>
 #include <cmath>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::sph;
 
@@ -167,5 +169,5 @@ TEST_CASE("sph: Fourtakas diffusion vanishes on the hydrostatic density field - 
   // relative order (gamma - 1) p / (rho0 c0^2) = 6 * 2.9e3 / 2.19e9 ~ 8e-6 of the difference; bound 2x
   const real bound = 2 * 6 * rho0 * g * (0.5 - zj) / (rho0 * c0 * c0);
   CHECK(std::abs(f.psi(ri, rj, xji)) < bound * std::abs(rj - ri));
-  CHECK(mc.psi<3>(ri, rj, xji) == doctest::Approx(rj - ri).epsilon(1e-15));
+  CHECK(mc.psi<3>(ri, rj, xji) == awj::test::rel(rj - ri).epsilon(1e-15));
 }

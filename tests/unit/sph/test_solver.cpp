@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "../approx.hpp"
+
 using namespace awj;
 using namespace awj::sph;
 
@@ -39,8 +41,11 @@ struct Tank {
 TEST_CASE("sph: a time step above the stable limit is refused - one at it is taken") {
   Tank t(10);
   const real lim = t.sim.stable_dt();
-  // acoustic CFL with real water: 0.2 h / (c0 + |v|), the tank at rest
-  CHECK(lim == doctest::Approx(0.2 * t.s.h_m / 1480).epsilon(1e-9));
+  // acoustic CFL with real water: 0.2 h / max(c + |v|), the tank at rest. c is the sound speed at
+  // the densest particle, the deepest row (depth H - dx/2) of the hydrostatic column: Tait with
+  // B = rho0 c0^2 / 7 gives c = c0 (rho / rho0)^3 = c0 (1 + rho0 g d / B)^(3/7), 1.28e-6 above c0.
+  const real c_bottom = 1480 * std::pow(1 + 7 * g * (Tank::H - 0.5 * t.s.dx_m) / (1480.0 * 1480.0), 3.0 / 7.0);
+  CHECK(lim == awj::test::rel(0.2 * t.s.h_m / c_bottom).epsilon(1e-9));
   CHECK_THROWS_WITH_AS(t.sim.step(1.5 * lim), doctest::Contains("time step dt_s"), awj::invalid_argument);
   CHECK_THROWS_AS(t.sim.step(-lim), awj::invalid_argument);
   CHECK(t.sim.steps() == 0);
@@ -148,7 +153,7 @@ TEST_CASE("sph: free jet - 0.33 mm at 600 m/s for 20 us: mass balance to round-o
   CHECK(worst_balance <= 1e-12 * sim.injected_mass_kg());
   // the emitted mass flow is the design one: rho U A_lattice, A_lattice = (points) dx^2
   const real mdot = sim.inlet_mass_flow_kg_s();
-  CHECK(sim.injected_mass_kg() == doctest::Approx(mdot * sim.time_s()).epsilon(0.05));
+  CHECK(sim.injected_mass_kg() == awj::test::rel(mdot * sim.time_s()).epsilon(0.05));
   // coherent: every particle within the orifice radius of the axis, no spray; centreline speed
   const auto x = sim.positions();
   const auto v = sim.velocities();
