@@ -9,12 +9,18 @@
 //   sim.run(end_time_s, observer, output_interval_s);
 //
 // One global step per iteration: dt = min(stable_dt of every present component and of every
-// coupling that bounds the step), optionally capped by the user (never raised above the limit).
-// Order within a step: couplings' before_step (exchange forces are written into the components'
-// external-force arrays), every component's step(dt), couplings' after_step (e.g. wall impacts to
-// the wear map), observers.
+// active coupling that bounds the step), optionally capped by the user (never raised above the
+// limit). Order within a step: active couplings' before_step (exchange forces are written into
+// the components' external-force arrays), every component's step(dt), active couplings'
+// after_step (e.g. wall impacts to the wear map), observers.
+// Couplings are reached by type (coupling<C>()) or by position (coupling<I>()), and each can be
+// switched off and on (set_active<C>(bool)): an inactive coupling keeps its state and takes no
+// part in the steps. run_stages() runs a staged run in one object with one clock (e.g. a spin-up
+// with a one-way drag, then the two-way coupling), its observers on one schedule; the activity
+// of the couplings is in the checkpoint, so a restart resumes inside the right stage.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <filesystem>
@@ -23,7 +29,9 @@
 #include <memory>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "core/concepts.hpp"
 #include "core/errors.hpp"
@@ -102,6 +110,72 @@ class Simulation {
   const FEM& fem() const noexcept requires(has_fem) { return fem_; }
   template <std::size_t I>
   auto& coupling() noexcept { return std::get<I>(couplings_); }
+  /// The coupling of type Cp (exactly one coupling of the simulation must have that type).
+  template <class Cp>
+  Cp& coupling() noexcept {
+    static_assert(count_of<Cp>() == 1, "awj: coupling<Cp>() needs exactly one coupling of type Cp (use coupling<I>() for repeated types)");
+    return std::get<Cp>(couplings_);
+  }
+  template <class Cp>
+  const Cp& coupling() const noexcept {
+    static_assert(count_of<Cp>() == 1, "awj: coupling<Cp>() needs exactly one coupling of type Cp (use coupling<I>() for repeated types)");
+    return std::get<Cp>(couplings_);
+  }
+  /// Switch the coupling of type Cp (or at position I) off or on from the next step; an
+  /// inactive coupling keeps its state, bounds no step and is not called.
+  template <class Cp>
+  void set_active(bool on) noexcept {
+    static_assert(count_of<Cp>() == 1, "awj: set_active<Cp>() needs exactly one coupling of type Cp (use set_active<I>() for repeated types)");
+    active_[index_of<Cp>()] = on;
+  }
+  template <std::size_t I>
+  void set_active(bool on) noexcept {
+    static_assert(I < sizeof...(Couplings), "awj: coupling index out of range");
+    active_[I] = on;
+  }
+  template <class Cp>
+  bool active() const noexcept {
+    static_assert(count_of<Cp>() == 1, "awj: active<Cp>() needs exactly one coupling of type Cp");
+    return active_[index_of<Cp>()];
+  }
+  template <std::size_t I>
+  bool active() const noexcept {
+    static_assert(I < sizeof...(Couplings), "awj: coupling index out of range");
+    return active_[I];
+  }
+
+  /// One stage of a staged run: until end_time_s, after enter(sim) (which sets what the stage
+  /// needs: couplings on or off, a step cap, ...).
+  struct stage {
+    real end_time_s;
+    std::function<void(Simulation&)> enter;
+  };
+  /// Runs the stages in order, each from where the last ended, with one observer schedule
+  /// (obs(sim) at the start, each time the time crosses a multiple of interval_s, at the end; no
+  /// second call at a stage boundary). Stages that ended before the current time are skipped, so
+  /// after restore() the run resumes in the stage it was in (enter() is called again: it must
+  /// set, not toggle). end times must increase. Returns false if a stage's run was interrupted
+  /// (see run()).
+  template <class Observer>
+  bool run_stages(const std::vector<stage>& stages, Observer&& obs, real interval_s) {
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      if (!(std::isfinite(stages[k].end_time_s) && stages[k].end_time_s >= 0))
+        throw invalid_argument("stage " + std::to_string(k) + " end_time_s", stages[k].end_time_s, "finite and >= 0");
+      if (k > 0 && !(stages[k].end_time_s > stages[k - 1].end_time_s))
+        throw invalid_argument("stage " + std::to_string(k) + " end_time_s", stages[k].end_time_s,
+                               "> the previous stage's end, " + awj::detail::to_text(stages[k - 1].end_time_s) + " s");
+    }
+    require_positive("output interval_s", interval_s);
+    bool first = true;
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      const bool last = k + 1 == stages.size();
+      if (stages[k].end_time_s <= time_s_ && !last) continue;
+      if (stages[k].enter) stages[k].enter(*this);
+      if (!run_schedule(stages[k].end_time_s, obs, interval_s, first, last)) return false;
+      first = false;
+    }
+    return true;
+  }
 
   real time_s() const noexcept { return time_s_; }
   std::int64_t steps() const noexcept { return steps_; }
@@ -121,15 +195,9 @@ class Simulation {
     if constexpr (has_sph) dt = std::min<real>(dt, sph_.stable_dt());
     if constexpr (has_dem) dt = std::min<real>(dt, dem_.stable_dt());
     if constexpr (has_fem) dt = std::min<real>(dt, fem_.stable_dt());
-    std::apply(
-        [&](auto&... c) {
-          (
-              [&] {
-                if constexpr (detail::has_stable_dt<std::remove_cvref_t<decltype(c)>, Simulation>) dt = std::min<real>(dt, c.stable_dt(*this));
-              }(),
-              ...);
-        },
-        couplings_);
+    for_each_active([&](auto& c) {
+      if constexpr (detail::has_stable_dt<std::remove_cvref_t<decltype(c)>, Simulation>) dt = std::min<real>(dt, c.stable_dt(*this));
+    });
     return dt;
   }
 
@@ -139,11 +207,11 @@ class Simulation {
     if (max_dt_ > 0) dt = std::min(dt, max_dt_);
     if (!(std::isfinite(dt) && dt > 0))
       throw instability_error(steps_, time_s_, "simulation", "stable time step", dt, "finite and > 0");
-    std::apply([&](auto&... c) { (before(c, dt), ...); }, couplings_);
+    for_each_active([&](auto& c) { before(c, dt); });
     if constexpr (has_sph) sph_.step(dt);
     if constexpr (has_dem) dem_.step(dt);
     if constexpr (has_fem) fem_.step(dt);
-    std::apply([&](auto&... c) { (after(c, dt), ...); }, couplings_);
+    for_each_active([&](auto& c) { after(c, dt); });
     time_s_ += dt;
     ++steps_;
     return dt;
@@ -159,22 +227,7 @@ class Simulation {
   bool run(real end_time_s, Observer&& obs, real interval_s) {
     require_non_negative("end_time_s", end_time_s);
     require_positive("output interval_s", interval_s);
-    real next = time_s_;
-    if (ck_ && !std::isnan(ck_->resume_next)) {
-      next = ck_->resume_next;
-      ck_->resume_next = std::numeric_limits<real>::quiet_NaN();
-    }
-    if (ck_) ck_->interrupted = false;
-    while (time_s_ < end_time_s) {
-      if (time_s_ >= next) {
-        obs(*this);
-        next = (std::floor(time_s_ / interval_s + 1e-9) + 1) * interval_s;
-      }
-      step();
-      if (!after_run_step(next)) return false;
-    }
-    obs(*this);
-    return true;
+    return run_schedule(end_time_s, obs, interval_s, true, true);
   }
 
   // ---------------------------------------------------------------- checkpoint / restart
@@ -206,6 +259,11 @@ class Simulation {
     if constexpr (has_dem) dem_.save(w, "dem");
     if constexpr (has_fem) fem_.save(w, "fem");
     save_couplings(w, std::index_sequence_for<Couplings...>{});
+    {
+      std::vector<std::uint8_t> act(sizeof...(Couplings));
+      for (std::size_t i = 0; i < act.size(); ++i) act[i] = active_[i] ? 1 : 0;
+      w.vector("sim.couplings_active", act);
+    }
     if (extra) extra(w);
     return w;
   }
@@ -225,9 +283,15 @@ class Simulation {
     const auto next = r.value<real>("sim.next_output_s");
     if (steps < 0 || !std::isfinite(t) || t < 0 || !(cap >= 0) || !std::isfinite(cap))
       throw io_error(r.origin(), "checkpoint step, time or step cap out of range");
+    std::vector<std::uint8_t> act(sizeof...(Couplings), 1);  // absent: every coupling active
+    if (r.has("sim.couplings_active")) {
+      act = r.vector<std::uint8_t>("sim.couplings_active");
+      if (act.size() != sizeof...(Couplings)) throw io_error(r.origin(), "checkpoint: the couplings' activity flags do not match the couplings");
+    }
     const auto backup = checkpoint().serialise();  // rollback point (our own state: always loads)
     try {
       load_parts(r);
+      for (std::size_t i = 0; i < act.size(); ++i) active_[i] = act[i] != 0;
       steps_ = steps;
       time_s_ = t;
       max_dt_ = cap;
@@ -237,6 +301,8 @@ class Simulation {
     } catch (...) {
       const io::checkpoint_reader back(backup, "rollback");
       load_parts(back);
+      const auto act_back = back.vector<std::uint8_t>("sim.couplings_active");
+      for (std::size_t i = 0; i < act_back.size(); ++i) active_[i] = act_back[i] != 0;
       steps_ = back.value<std::int64_t>("sim.steps");
       time_s_ = back.value<real>("sim.time_s");
       max_dt_ = back.value<real>("sim.max_dt_s");
@@ -280,6 +346,11 @@ class Simulation {
   bool interrupted() const noexcept { return ck_ && ck_->interrupted; }
 
  private:
+  static constexpr std::array<bool, sizeof...(Couplings) + 1> make_active() {
+    std::array<bool, sizeof...(Couplings) + 1> a{};
+    a.fill(true);
+    return a;
+  }
   static constexpr bool checkpointable = (!has_sph || Checkpointable<SPH>) && (!has_dem || Checkpointable<DEM>) &&
                                          (!has_fem || Checkpointable<FEM>) &&
                                          ((Checkpointable<Couplings> || CheckpointStateless<Couplings>) && ...);
@@ -330,9 +401,53 @@ class Simulation {
     return !stop;
   }
 
+  // The observer schedule of run() and run_stages(): `start` begins a schedule (the next call is
+  // now, or the restored one), otherwise it continues the stage before; `finish` makes the final
+  // call at the end.
+  template <class Observer>
+  bool run_schedule(real end_time_s, Observer& obs, real interval_s, bool start, bool finish) {
+    if (start) {
+      next_output_ = time_s_;
+      if (ck_ && !std::isnan(ck_->resume_next)) {
+        next_output_ = ck_->resume_next;
+        ck_->resume_next = std::numeric_limits<real>::quiet_NaN();
+      }
+    }
+    if (ck_) ck_->interrupted = false;
+    while (time_s_ < end_time_s) {
+      if (time_s_ >= next_output_) {
+        obs(*this);
+        next_output_ = (std::floor(time_s_ / interval_s + 1e-9) + 1) * interval_s;
+      }
+      step();
+      if (!after_run_step(next_output_)) return false;
+    }
+    if (finish) obs(*this);
+    return true;
+  }
+
+  template <class Cp>
+  static constexpr std::size_t count_of() {
+    return (std::size_t{0} + ... + (std::is_same_v<Cp, Couplings> ? 1 : 0));
+  }
+  template <class Cp>
+  static constexpr std::size_t index_of() {
+    std::size_t i = 0, at = 0;
+    ((std::is_same_v<Cp, Couplings> ? (at = i, ++i) : ++i), ...);
+    return at;
+  }
+
   template <class Cp>
   static constexpr bool coupling_ok() {
     return detail::has_before_step<Cp, Simulation> || detail::has_after_step<Cp, Simulation>;
+  }
+  template <class F>
+  void for_each_active(F&& f) {
+    for_each_active_impl(f, std::index_sequence_for<Couplings...>{});
+  }
+  template <class F, std::size_t... I>
+  void for_each_active_impl(F& f, std::index_sequence<I...>) {
+    ((active_[I] ? f(std::get<I>(couplings_)) : void()), ...);
   }
   template <class Cp>
   void before(Cp& c, real dt) {
@@ -347,6 +462,8 @@ class Simulation {
   [[no_unique_address]] DEM dem_;
   [[no_unique_address]] FEM fem_;
   std::tuple<Couplings...> couplings_;
+  std::array<bool, sizeof...(Couplings) + 1> active_ = make_active();  // (+1: no zero-size array)
+  real next_output_ = 0;  ///< the next observer time of the schedule in progress
   real max_dt_ = 0;
   real time_s_ = 0;
   std::int64_t steps_ = 0;

@@ -2,6 +2,8 @@
 
 #include <awj/coupling/drag.hpp>
 #include <awj/simulation.hpp>
+#include <array>
+#include <filesystem>
 #include <vector>
 
 #include "../approx.hpp"
@@ -168,4 +170,98 @@ TEST_CASE("simulation: a subcycled component takes sub-steps of its own limit in
   Simulation one(slow, subcycled<held_body>(fast, 1), none{});
   CHECK(one.step() == awj::test::rel(1e-4).epsilon(1e-15));
   CHECK_THROWS_AS(subcycled<held_body>(fast, 0), awj::invalid_argument);
+}
+
+namespace {
+// A checkpointable body for the staged-run tests (its whole state as one record).
+struct saved_body : body {
+  void save(io::checkpoint_writer& w, const std::string& p) const {
+    w.value<std::array<real, 4>>(p + ".state", {x, v, t, static_cast<real>(steps)});
+  }
+  void load(const io::checkpoint_reader& r, const std::string& p) {
+    const auto s = r.value<std::array<real, 4>>(p + ".state");
+    x = s[0], v = s[1], t = s[2], steps = static_cast<int>(s[3]);
+  }
+};
+// Two constant-force couplings of different types, counting their calls.
+template <int Tag>
+struct push {
+  static constexpr bool checkpoint_stateless = true;
+  real force_N = 0;
+  int calls = 0;
+  template <class Sim>
+  void before_step(Sim& sim, real) {
+    sim.dem().external_force += force_N;
+    ++calls;
+  }
+  template <class Sim>
+  real stable_dt(Sim&) const { return Tag == 2 ? 1.0 / 4096 : 1.0; }
+};
+using push1 = push<1>;
+using push2 = push<2>;
+}  // namespace
+
+TEST_CASE("simulation: couplings are reached by type and switched off and on; an inactive one is not called and bounds no step") {
+  saved_body b;
+  b.dt_limit = 1.0 / 1024;
+  Simulation<none, saved_body, none, push1, push2> sim(none{}, b, none{}, push1{2.0}, push2{5.0});
+  CHECK(&sim.coupling<push2>() == &sim.coupling<1>());
+  CHECK(sim.stable_dt() == 1.0 / 4096);  // push2 bounds the step
+  sim.set_active<push2>(false);
+  CHECK(!sim.active<push2>());
+  CHECK(sim.stable_dt() == 1.0 / 1024);
+  for (int k = 0; k < 4; ++k) sim.step();
+  CHECK(sim.coupling<push1>().calls == 4);
+  CHECK(sim.coupling<push2>().calls == 0);
+  // four steps of dt = 1/1024 under 2 N on 1 kg: v = 4 dt 2, exact in binary
+  CHECK(sim.dem().v == 4.0 / 1024 * 2.0);
+  sim.set_active<0>(false);
+  sim.set_active<push2>(true);
+  sim.step();
+  CHECK(sim.coupling<push1>().calls == 4);
+  CHECK(sim.coupling<push2>().calls == 1);
+  CHECK(sim.dem().v == 4.0 / 1024 * 2.0 + 1.0 / 4096 * 5.0);
+}
+
+TEST_CASE("simulation: a staged run keeps one clock and one observer schedule, and a restart resumes inside its stage") {
+  // Stage 1 to t1 = 48/1024 s under push1 (2 N), stage 2 to t2 = 96/1024 s under push2 (5 N), on a
+  // 1 kg body with dt = 1/1024 in stage 1 and push2's bound, 1/4096, in stage 2. All times are
+  // binary fractions, so the velocity is exactly 2 t1 + 5 (t2 - t1) and the observer sees every
+  // multiple of 8/1024 once, the boundary t1 included, and the end.
+  const real t1 = 48.0 / 1024, t2 = 96.0 / 1024, every = 8.0 / 1024;
+  using Sim = Simulation<none, saved_body, none, push1, push2>;
+  auto make = [] {
+    saved_body b;
+    b.dt_limit = 1.0 / 1024;
+    return Sim(none{}, b, none{}, push1{2.0}, push2{5.0});
+  };
+  const std::vector<Sim::stage> stages{{t1, [](Sim& s) { s.set_active<push1>(true), s.set_active<push2>(false); }},
+                                       {t2, [](Sim& s) { s.set_active<push1>(false), s.set_active<push2>(true); }}};
+  Sim sim = make();
+  std::vector<real> seen;
+  REQUIRE(sim.run_stages(stages, [&](const Sim& s) { seen.push_back(s.time_s()); }, every));
+  CHECK(sim.time_s() == t2);
+  CHECK(sim.dem().v == 2.0 * t1 + 5.0 * (t2 - t1));
+  REQUIRE(seen.size() == 13);
+  for (std::size_t k = 0; k < seen.size(); ++k) CHECK(seen[k] == k * every);
+  // stopped in stage 2 (step 48 + 40 of 1/4096), restored into a fresh simulation whose couplings
+  // start active: the checkpoint's flags and the stage list put it back under push2 alone
+  Sim a = make();
+  const auto folder = std::filesystem::temp_directory_path() / "awj_test_stages";
+  std::filesystem::remove_all(folder);
+  a.checkpoint_every(0, folder);
+  a.stop_at_step(88);
+  std::vector<real> first;
+  CHECK(!a.run_stages(stages, [&](const Sim& s) { first.push_back(s.time_s()); }, every));
+  Sim b = make();
+  b.load_checkpoint(a.last_checkpoint());
+  CHECK(!b.active<push1>());
+  std::vector<real> rest;
+  REQUIRE(b.run_stages(stages, [&](const Sim& s) { rest.push_back(s.time_s()); }, every));
+  first.insert(first.end(), rest.begin(), rest.end());
+  CHECK(first == seen);
+  CHECK(b.dem().v == sim.dem().v);
+  CHECK(b.dem().x == sim.dem().x);
+  std::filesystem::remove_all(folder);
+  CHECK_THROWS_WITH_AS(sim.run_stages({{t2, {}}, {t1, {}}}, [](const Sim&) {}, every), doctest::Contains("stage 1 end_time_s"), invalid_argument);
 }
