@@ -50,7 +50,7 @@ class GrainSource {
     inj_.inject(sim.dem(), dt);
   }
   const Injector& injector() const noexcept { return inj_; }
-  // checkpoint (issue 11): the injector's state
+  // checkpoint: the injector's state
   void save(io::checkpoint_writer& w, const std::string& p) const { inj_.save(w, p + ".injector"); }
   void load(const io::checkpoint_reader& r, const std::string& p) { inj_.load(r, p + ".injector"); }
 
@@ -155,7 +155,7 @@ inline real sphere_diameter_m(real mass_kg, real density_kg_m3) noexcept { retur
 
 /// Do the two classes leave at different speeds once their sizes are accounted for? The exit
 /// speed of a grain driven by drag down a long tube falls with its diameter (the slip at the exit
-/// grows with d: docs/validation.md), so two classes that mix sizes differently differ by size as
+/// grows with d: docs/validation/nozzle-mixing.md), so two classes that mix sizes differently differ by size as
 /// well as by history. The comparison fits, by ordinary least squares over the exits of classes a
 /// and b,
 ///     v = b0 + b1 (d - mean d) + b2 [class b],
@@ -399,7 +399,7 @@ class NozzleTracker {
   std::size_t lost_ = 0;
   long long steps_ = 0;
 
-  // ---- checkpoint (issue 11): the classes, exits, axial bins, totals and step counter, and
+  // ---- checkpoint: the classes, exits, axial bins, totals and step counter, and
   // the wear map the tracker fills (it is the tracker's output: saved and restored with it).
  public:
   void save(io::checkpoint_writer& w, const std::string& p) const {

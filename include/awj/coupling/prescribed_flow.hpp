@@ -29,8 +29,8 @@
 //   water_mass_flow_kg_s given, alpha = m_w / (rho_w v(z) pi R_t^2) instead (a jet whose vena
 //   contracta is narrower than the orifice). The two-way window's SPH water does this at times:
 //   when grains hit the jet, its particles 0.2-2.8 mm into the tube spread over the bore at the
-//   jet's mass flow, and between such events they are a coherent core (docs/validation.md, "The
-//   focusing tube's water, session 7").
+//   jet's mass flow, and between such events they are a coherent core (docs/coupling.md, "The
+//   focusing tube's water").
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -150,7 +150,7 @@ class NozzleJetField {
  public:
   explicit NozzleJetField(nozzle_jet_params p) : p_(std::move(p)) {
     p_.validate();
-    tan_spread_ = std::tan(p_.spreading_half_angle_rad);  // taken per sample before session 9: about 5 % of a one-way run (perf)
+    tan_spread_ = std::tan(p_.spreading_half_angle_rad);  // once, not per sample: per sample it costs about 5 % of a one-way run (perf)
     cos_spread_ = std::cos(p_.spreading_half_angle_rad);
   }
 
@@ -293,7 +293,7 @@ struct surface_drag_quadrature {
 /// stream with a plane edge through its centre gets F_law / 2 along the stream and F_law / 4 away
 /// from the water, a grain whose cap of depth delta is wet gets (F_law / 4) sin^4(psi) sideways,
 /// cos(psi) = 1 - delta / R (integrals in docs/coupling.md). That is the force the SPH window's
-/// penalty contact gives (docs/validation.md, "Two-way window, session 5": the SPH jet turns back a
+/// penalty contact gives (docs/validation/two-way-window.md: the SPH jet turns back a
 /// grain that reaches its surface and pushes out one half in it) and a drag law on the centre's
 /// sample cannot: it has no sideways force and is all or nothing at the edge.
 /// The water's state is sampled at the middle of each wetted arc (its density, speed, spray
@@ -417,7 +417,7 @@ struct prescribed_drag_options {
   /// order in the grain's radius (surface_drag_gradient_N: toward thinner water). false (the
   /// default): the drag law on the centre's sample, all or nothing at an edge, with no sideways
   /// force. In the nozzle a coherent (top-hat) jet edge turns back every grain fed at 10 m/s and
-  /// starves the focusing tube (docs/validation.md, "The jet's edge in the one-way rung, session 8").
+  /// starves the focusing tube (docs/validation/nozzle-mixing.md).
   bool surface_drag = false;
 };
 
@@ -458,7 +458,7 @@ class PrescribedFlowDrag {
   }
   const Field& field() const noexcept { return field_; }
   const prescribed_drag_options& options() const noexcept { return o_; }
-  /// Checkpoint (issue 11): the drag is recomputed from the grains before every step.
+  /// Checkpoint: the drag is recomputed from the grains before every step.
   static constexpr bool checkpoint_stateless = true;
 
  private:

@@ -123,7 +123,7 @@ class SphDemDrag {
   sph_dem_drag_params p_;
   vec3 impulse_rate_grains_ = vec3::Zero(), impulse_rate_water_ = vec3::Zero();
 
-  // checkpoint (issue 11): only the diagnostics of the last step (the forces are recomputed)
+  // checkpoint: only the diagnostics of the last step (the forces are recomputed)
  public:
   void save(io::checkpoint_writer& w, const std::string& p) const {
     w.value<vec3>(p + ".force_on_grains_N", impulse_rate_grains_);
