@@ -89,9 +89,9 @@ class Solver {
   using point = vec<Dim>;
   using Store = ParticleStore<Dim>;
   /// Loops over fewer particles run serially (the results do not depend on it: every loop is a
-  /// gather or an exact reduction). A step runs ~15 parallel loops; on this shared 2-core machine
-  /// each fork/join waits for a descheduled thread under load: the 3D dam break (5 300 particles)
-  /// took 180 ms/step on 2 threads against 22 ms/step on 1 (load 7). Below 16 384 particles a
+  /// gather or an exact reduction). A step runs ~15 parallel loops, and on a loaded machine each
+  /// fork/join waits for a descheduled thread: on 2 cores busy with other builds the 3D dam break
+  /// (5 300 particles) took 180 ms/step on 2 threads against 22 ms/step on 1. Below 16 384 particles a
   /// step costs a few ms serially, so little is lost on an idle machine either.
   static constexpr index_t parallel_threshold = 16384;
 
