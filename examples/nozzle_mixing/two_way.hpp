@@ -159,7 +159,7 @@ struct two_way_options {
   double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 800;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
-  double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (the first version), "none"
+  double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (walls on the window's tube only), "none"
   int substeps = 4;
   double inflow_mm = 5.0;  ///< axial position of the SPH inflow plane (from the orifice entrance); at most the roof's: the roof
   double skin = 0.3;  ///< Verlet skin of the SPH lists, fraction of the support (sph::Settings::neighbour_skin)
@@ -299,9 +299,10 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   water.enable_phase_timers();
   // SPH walls (Adami et al. 2012 boundary particles) on the
   // converging cone and on the tube part of the window: the water a grain deflects runs down the
-  // cone into the tube, as in the nozzle, instead of leaving through a wall that is not there (the
-  // first version had walls on the tube only, and water deflected into the cone was crushed
-  // against the back of the tube's wall particles at the cone/tube junction: the 55 us stop).
+  // cone into the tube, as in the nozzle, instead of leaving through a wall that is not there (with
+  // walls on the tube only, "tube", water deflected into the cone is crushed against the back
+  // of the tube's wall particles at the cone/tube junction; measured: the density detector
+  // stopped that run at 55 us).
   // The cylindrical chamber wall and the roof get none: they are 2.3 mm from the 0.33 mm jet and
   // water reaching them is removed there (an absorbing boundary: the outflow cylinder below), at
   // about 3x fewer wall particles than walling the chamber too.
