@@ -80,6 +80,7 @@
 #include "../fem/mesh.hpp"
 #include "../geometry/closest_point.hpp"
 #include "../io/checkpoint.hpp"
+#include "fem_surface.hpp"
 
 namespace awj::coupling {
 
@@ -133,7 +134,8 @@ class DemFemContact {
     const auto r = dem.radii();
     const auto m = dem.masses();
     if (r.empty()) return std::numeric_limits<real>::infinity();
-    refresh_surface(fem);
+    surf_.refresh(fem, p_.element_region);
+    const real min_node_mass_ = surf_.min_node_mass_kg();
     if (!(min_node_mass_ < std::numeric_limits<real>::infinity())) return std::numeric_limits<real>::infinity();
     std::size_t k = 0;
     for (std::size_t i = 1; i < r.size(); ++i)
@@ -195,193 +197,12 @@ class DemFemContact {
     impacts_ = std::move(im);
     total_impacts_ = static_cast<std::size_t>(total);
     dt_prev_ = dtp;
-    surface_gen_ = std::numeric_limits<std::uint64_t>::max();
-  }
-
- private:
-  struct quad {
-    std::array<index_t, 4> n;
-    index_t element;
-    int local;
-    int region;
-  };
-  struct candidate {
-    std::uint8_t kind;
-    index_t a, b;
-    int quad;
-    vec3 q;                     // contact point
-    std::array<real, 4> w;      // weights of the quad's nodes at q
-    vec3 normal;
-    real overlap;
-  };
-
-  template <class FEM>
-  void refresh_surface(FEM& fem) {
-    const auto& faces = fem.surface_faces();
-    if (fem.surface_generation() == surface_gen_ && quads_.size() == faces.size()) return;
-    surface_gen_ = fem.surface_generation();
-    if (!p_.element_region.empty() && static_cast<index_t>(p_.element_region.size()) != fem.element_count())
-      throw invalid_argument("element_region size", static_cast<index_t>(p_.element_region.size()),
-                             std::to_string(fem.element_count()) + " (one region per FEM element) or 0");
-    quads_.clear();
-    min_node_mass_ = std::numeric_limits<real>::infinity();
-    const auto& mass = fem.nodal_masses();
-    for (const auto& f : faces) {
-      int local = -1;
-      const auto& c = fem.conn(f.element);
-      for (int k = 0; k < 6 && local < 0; ++k) {
-        bool same = true;
-        for (int j = 0; j < 4; ++j) same = same && c[static_cast<std::size_t>(fem::hex_faces[k][j])] == f.n[j];
-        if (same) local = k;
-      }
-      const int region = p_.element_region.empty() ? -1 : p_.element_region[static_cast<std::size_t>(f.element)];
-      quads_.push_back({f.n, f.element, local, region});
-      for (index_t i : f.n) min_node_mass_ = std::min(min_node_mass_, mass[static_cast<std::size_t>(i)]);
-    }
-    stamp_.assign(quads_.size(), -1);
-  }
-
-  // Uniform grid of the faces' current bounding boxes, cell >= the largest grain diameter.
-  template <class FEM>
-  void build_grid(const FEM& fem, real reach) {
-    const auto& x = fem.positions();
-    const std::size_t nq = quads_.size();
-    box_lo_.resize(nq);
-    box_hi_.resize(nq);
-    vec3 lo = vec3::Constant(std::numeric_limits<real>::infinity()), hi = -lo;
-    real size_sum = 0;
-    for (std::size_t f = 0; f < nq; ++f) {
-      vec3 a = x[static_cast<std::size_t>(quads_[f].n[0])], b = a;
-      for (int j = 1; j < 4; ++j) {
-        a = a.cwiseMin(x[static_cast<std::size_t>(quads_[f].n[j])]);
-        b = b.cwiseMax(x[static_cast<std::size_t>(quads_[f].n[j])]);
-      }
-      box_lo_[f] = a;
-      box_hi_[f] = b;
-      lo = lo.cwiseMin(a);
-      hi = hi.cwiseMax(b);
-      size_sum += (b - a).maxCoeff();
-    }
-    const real mean_size = nq ? size_sum / static_cast<real>(nq) : 0;
-    cell_ = std::max({2 * reach, mean_size, 1e-12});
-    // at most about 2^21 cells: a body much larger than its faces gets coarser cells
-    for (;;) {
-      for (int a = 0; a < 3; ++a) dims_[a] = std::max<index_t>(1, static_cast<index_t>(std::floor((hi[a] - lo[a]) / cell_)) + 1);
-      if (dims_[0] * dims_[1] * dims_[2] <= (index_t(1) << 21)) break;
-      cell_ *= 1.5;
-    }
-    grid_lo_ = lo;
-    const std::size_t ncell = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
-    cell_start_.assign(ncell + 1, 0);
-    auto cells_of = [&](std::size_t f, auto&& fn) {
-      std::array<index_t, 3> c0, c1;
-      for (int a = 0; a < 3; ++a) {
-        c0[a] = cell_index(box_lo_[f][a], a);
-        c1[a] = cell_index(box_hi_[f][a], a);
-      }
-      for (index_t k = c0[2]; k <= c1[2]; ++k)
-        for (index_t j = c0[1]; j <= c1[1]; ++j)
-          for (index_t i = c0[0]; i <= c1[0]; ++i) fn(static_cast<std::size_t>((k * dims_[1] + j) * dims_[0] + i));
-    };
-    for (std::size_t f = 0; f < nq; ++f) cells_of(f, [&](std::size_t c) { ++cell_start_[c + 1]; });
-    for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-    cell_faces_.resize(static_cast<std::size_t>(cell_start_[ncell]));
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t f = 0; f < nq; ++f) cells_of(f, [&](std::size_t c) { cell_faces_[static_cast<std::size_t>(fill_[c]++)] = static_cast<int>(f); });
-  }
-  index_t cell_index(real v, int a) const {
-    const index_t c = static_cast<index_t>(std::floor((v - grid_lo_[a]) / cell_));
-    return std::clamp<index_t>(c, 0, dims_[a] - 1);
-  }
-
-  // Closest point of quad f to p: point, feature and nodal weights.
-  template <class X>
-  bool closest(const X& x, int f, const vec3& p, real R, candidate& out) const {
-    const auto& qd = quads_[static_cast<std::size_t>(f)];
-    const vec3 &x0 = x[static_cast<std::size_t>(qd.n[0])], &x1 = x[static_cast<std::size_t>(qd.n[1])],
-               &x2 = x[static_cast<std::size_t>(qd.n[2])], &x3 = x[static_cast<std::size_t>(qd.n[3])];
-    const auto r0 = geometry::closest_point_on_triangle(p, x0, x1, x2);
-    const auto r1 = geometry::closest_point_on_triangle(p, x0, x2, x3);
-    const real d0 = (p - r0.point).squaredNorm(), d1 = (p - r1.point).squaredNorm();
-    const bool first = d0 <= d1;
-    const auto& r = first ? r0 : r1;
-    const real d2 = first ? d0 : d1;
-    // triangle (a, b, c) = (n0, n1, n2) or (n0, n2, n3), as quad-local node numbers
-    const std::array<int, 3> t = first ? std::array<int, 3>{0, 1, 2} : std::array<int, 3>{0, 2, 3};
-    const vec3& A = x0;
-    const vec3& B = first ? x1 : x2;
-    const vec3& C = first ? x2 : x3;
-    const vec3 tn = (B - A).cross(C - A);  // outward (hex_faces order)
-    const real tn2 = tn.squaredNorm();
-    if (!(tn2 > 0)) return false;  // degenerate triangle
-    // barycentric weights of q in (A, B, C) (Ericson 2005, sec. 3.4)
-    const vec3 v0 = B - A, v1 = C - A, v2 = r.point - A;
-    const real d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0), d21 = v2.dot(v1);
-    const real den = d00 * d11 - d01 * d01;
-    real wb = (d11 * d20 - d01 * d21) / den, wc = (d00 * d21 - d01 * d20) / den;
-    wb = std::clamp<real>(wb, 0, 1);
-    wc = std::clamp<real>(wc, 0, 1 - wb);
-    out.w = {0, 0, 0, 0};
-    out.w[static_cast<std::size_t>(t[0])] = 1 - wb - wc;
-    out.w[static_cast<std::size_t>(t[1])] = wb;
-    out.w[static_cast<std::size_t>(t[2])] = wc;
-    out.quad = f;
-    out.q = r.point;
-    using geometry::feature;
-    // the quad's feature: the diagonal (n0-n2) is interior
-    auto edge = [&](int i, int j) {
-      out.kind = 1;
-      out.a = std::min(qd.n[static_cast<std::size_t>(i)], qd.n[static_cast<std::size_t>(j)]);
-      out.b = std::max(qd.n[static_cast<std::size_t>(i)], qd.n[static_cast<std::size_t>(j)]);
-    };
-    auto vertex = [&](int i) {
-      out.kind = 2;
-      out.a = qd.n[static_cast<std::size_t>(i)];
-      out.b = 0;
-    };
-    switch (r.where) {
-      case feature::face: out.kind = 0; break;
-      case feature::edge_ab: if (first) edge(0, 1); else out.kind = 0; break;  // (n0, n2) is the diagonal
-      case feature::edge_bc: if (first) edge(1, 2); else edge(2, 3); break;
-      case feature::edge_ca: if (first) out.kind = 0; else edge(3, 0); break;  // (n2, n0) is the diagonal
-      case feature::vertex_a: vertex(0); break;
-      case feature::vertex_b: vertex(t[1]); break;
-      case feature::vertex_c: vertex(t[2]); break;
-    }
-    if (out.kind == 0) {
-      out.a = 6 * qd.element + qd.local;
-      out.b = 0;
-    }
-    const real dist = std::sqrt(d2);
-    const vec3 unit_n = tn / std::sqrt(tn2);
-    const real side = (p - r.point).dot(unit_n);
-    if (out.kind == 0 && side < 0) {
-      // the centre is behind the face's plane, within R of it: it passed the surface (an overlap
-      // above R, which the caller reports as an instability)
-      if (dist >= R) return false;
-      out.normal = unit_n;
-      out.overlap = R + dist;
-      return true;
-    }
-    if (dist >= R || !(dist > 0)) {
-      if (dist > 0 || out.kind != 0) return false;
-      out.normal = unit_n;  // centre exactly on the face
-      out.overlap = R;
-      return true;
-    }
-    out.normal = (p - r.point) / dist;
-    out.overlap = R - dist;
-    return true;
-  }
-
-  bool face_has_node(int f, index_t node) const {
-    const auto& n = quads_[static_cast<std::size_t>(f)].n;
-    return n[0] == node || n[1] == node || n[2] == node || n[3] == node;
+    surf_.invalidate();
   }
 
   template <class DEM, class FEM>
   void evaluate(DEM& dem, FEM& fem, real h, real dt, real dt_last, real time_s, std::int64_t step) {
-    refresh_surface(fem);
+    surf_.refresh(fem, p_.element_region);
     auto& g = dem.grains();
     const auto xg = g.template span<awj::field::position<3>>();
     const auto vg = g.template span<awj::field::velocity<3>>();
@@ -397,76 +218,24 @@ class DemFemContact {
     entries_.clear();
     old_touching_.swap(touching_);
     touching_.clear();
-    if (quads_.empty() || xg.empty()) {
+    if (surf_.empty() || xg.empty()) {
       fem.set_coupling_energy_scale_J(0);
       return;
     }
     real reach = 0;
     for (real r : rg) reach = std::max(reach, r);
-    build_grid(fem, reach);
-    const auto& x = fem.positions();
+    surf_.build(fem, reach);
     // old entries sorted by (grain, feature) for the lookups (they were emitted grain by grain)
     std::sort(old_entries_.begin(), old_entries_.end(), [](const contact_entry& a, const contact_entry& b) {
       return std::tie(a.grain, a.kind, a.a, a.b) < std::tie(b.grain, b.kind, b.a, b.b);
     });
     real energy_in_contact = 0;
-    const vec3 glo = grid_lo_, ghi = grid_lo_ + cell_ * vec3(real(dims_[0]), real(dims_[1]), real(dims_[2]));
     for (std::size_t i = 0; i < xg.size(); ++i) {
       const vec3 p = xg[i];
       const real R = rg[i];
-      if ((p.array() + R < glo.array()).any() || (p.array() - R > ghi.array()).any()) continue;
-      // candidate faces of the cells the grain's box overlaps
-      cand_.clear();
-      const std::int64_t gi = ++query_;
-      std::array<index_t, 3> c0, c1;
-      for (int a = 0; a < 3; ++a) {
-        c0[a] = cell_index(p[a] - R, a);
-        c1[a] = cell_index(p[a] + R, a);
-      }
-      for (index_t k = c0[2]; k <= c1[2]; ++k)
-        for (index_t j = c0[1]; j <= c1[1]; ++j)
-          for (index_t ii = c0[0]; ii <= c1[0]; ++ii) {
-            const std::size_t c = static_cast<std::size_t>((k * dims_[1] + j) * dims_[0] + ii);
-            for (index_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-              const int f = cell_faces_[static_cast<std::size_t>(s)];
-              if (stamp_[static_cast<std::size_t>(f)] == gi) continue;
-              stamp_[static_cast<std::size_t>(f)] = gi;
-              if ((p.array() + R < box_lo_[static_cast<std::size_t>(f)].array()).any() ||
-                  (p.array() - R > box_hi_[static_cast<std::size_t>(f)].array()).any())
-                continue;
-              candidate cd;
-              if (closest(x, f, p, R, cd)) cand_.push_back(cd);
-            }
-          }
-      if (cand_.empty()) continue;
-      // the feature rule (header): faces, then edges no counted face contains, then vertices no
-      // counted face or edge contains; each edge and vertex once
-      std::sort(cand_.begin(), cand_.end(), [](const candidate& a, const candidate& b) {
-        return std::tie(a.kind, a.a, a.b, a.quad) < std::tie(b.kind, b.a, b.b, b.quad);
-      });
-      accepted_.clear();
-      for (std::size_t k = 0; k < cand_.size(); ++k) {
-        const candidate& c = cand_[k];
-        if (k > 0 && c.kind != 0 && cand_[k - 1].kind == c.kind && cand_[k - 1].a == c.a && cand_[k - 1].b == c.b) continue;
-        bool covered = false;
-        if (c.kind >= 1)
-          for (const candidate& o : accepted_) {
-            if (o.kind == 0) covered = covered || (c.kind == 1 ? face_has_node(o.quad, c.a) && face_has_node(o.quad, c.b) : face_has_node(o.quad, c.a));
-            else if (o.kind == 1 && c.kind == 2) covered = covered || o.a == c.a || o.b == c.a;
-          }
-        if (!covered) accepted_.push_back(c);
-      }
-      // deepest first; a touch nearly parallel to a deeper kept one is the same curved surface
-      std::sort(accepted_.begin(), accepted_.end(), [](const candidate& a, const candidate& b) {
-        return a.overlap != b.overlap ? a.overlap > b.overlap : std::tie(a.kind, a.a, a.b) < std::tie(b.kind, b.a, b.b);
-      });
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < accepted_.size(); ++k) {
-        bool same = false;
-        for (std::size_t j = 0; j < kept && !same; ++j) same = accepted_[j].normal.dot(accepted_[k].normal) > cos_smooth_;
-        if (!same) accepted_[kept++] = accepted_[k];
-      }
-      accepted_.resize(kept);
+      if (!surf_.near(p, R)) continue;
+      surf_.touches(fem.positions(), p, R, cos_smooth_, accepted_);
+      if (accepted_.empty()) continue;
       energy_in_contact += 0.5 * mg[i] * vg[i].squaredNorm() + 0.5 * Ig[i] * wg[i].squaredNorm();
       const id_t id = ids[i];
       const auto old = std::lower_bound(old_touching_.begin(), old_touching_.end(), id, [](const grain_load& l, id_t v) { return l.grain < v; });
@@ -483,10 +252,10 @@ class DemFemContact {
       auto lo_it = std::lower_bound(old_entries_.begin(), old_entries_.end(), id, [](const contact_entry& e, id_t v) { return e.grain < v; });
       auto hi_it = lo_it;
       while (hi_it != old_entries_.end() && hi_it->grain == id) ++hi_it;
-      for (const candidate& c : accepted_) {
+      for (const FemSurfaceIndex::touch& c : accepted_) {
         if (c.overlap > max_overlap * R) {
           throw instability_error(step + 1, time_s, "grain id " + std::to_string(id) + " on FEM element " +
-                                      std::to_string(quads_[static_cast<std::size_t>(c.quad)].element),
+                                      std::to_string(surf_.face(c.quad).element),
                                   "overlap / radius", c.overlap / R, awj::detail::to_text(max_overlap) + " (max_overlap_fraction)");
         }
         contact_entry e{id, c.kind, c.a, c.b, {}};
@@ -499,7 +268,7 @@ class DemFemContact {
           }
         if (!found && accepted_.size() == 1 && hi_it - lo_it == 1) e.history = lo_it->history;
         // the face's material point at q, at t^n
-        const auto& qd = quads_[static_cast<std::size_t>(c.quad)];
+        const auto& qd = surf_.face(c.quad);
         vec3 vface = vec3::Zero();
         for (int j = 0; j < 4; ++j)
           if (c.w[static_cast<std::size_t>(j)] != 0) vface += c.w[static_cast<std::size_t>(j)] * fem.velocity_at_time_m_s(qd.n[static_cast<std::size_t>(j)]);
@@ -523,8 +292,8 @@ class DemFemContact {
       touching_.push_back({id, F_grain, T_grain});
       if (!was_touching) {
         // a new impact: the first counted contact's point and normal, the approach relative to the face
-        const candidate& c = accepted_.front();
-        const auto& qd = quads_[static_cast<std::size_t>(c.quad)];
+        const FemSurfaceIndex::touch& c = accepted_.front();
+        const auto& qd = surf_.face(c.quad);
         vec3 vface = vec3::Zero();
         for (int j = 0; j < 4; ++j)
           if (c.w[static_cast<std::size_t>(j)] != 0) vface += c.w[static_cast<std::size_t>(j)] * fem.velocity_at_time_m_s(qd.n[static_cast<std::size_t>(j)]);
@@ -542,18 +311,8 @@ class DemFemContact {
 
   Law law_;
   dem_fem_contact_params p_;
-  std::vector<quad> quads_;
-  std::uint64_t surface_gen_ = std::numeric_limits<std::uint64_t>::max();
-  real min_node_mass_ = std::numeric_limits<real>::infinity();
-  std::vector<vec3> box_lo_, box_hi_;
-  vec3 grid_lo_ = vec3::Zero();
-  real cell_ = 1;
-  std::array<index_t, 3> dims_{1, 1, 1};
-  std::vector<index_t> cell_start_, fill_;
-  std::vector<int> cell_faces_;
-  std::vector<std::int64_t> stamp_;
-  std::int64_t query_ = 0;
-  std::vector<candidate> cand_, accepted_;
+  FemSurfaceIndex surf_;
+  std::vector<FemSurfaceIndex::touch> accepted_;
   std::vector<contact_entry> entries_, old_entries_;
   std::vector<grain_load> touching_, old_touching_;
   std::vector<dem::wall_impact> impacts_;
