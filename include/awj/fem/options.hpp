@@ -47,7 +47,7 @@ struct erosion_totals {
   real volume_m3 = 0, mass_kg = 0, kinetic_energy_J = 0, internal_energy_J = 0;
 };
 
-/// How the element stability limit of the step is estimated (solver.hpp header comment).
+/// How the element stability limit of the step is estimated (element_loop.hpp).
 enum class step_bound {
   element_eigenvalue,  ///< bound of the element's highest frequency: stable for any valid mesh (default)
   face_length          ///< LS-DYNA's V / largest face area: up to 1/0.733 longer, unstable on one-element-thick free sections
