@@ -14,7 +14,7 @@
 //       q[12] hourglass velocities (4 modes x 3), Q[12] out, hist[history_size] in/out,
 //       rho density, c sound speed, V volume, k = (lambda + 2 G) V (b_iI b_iI) the element's
 //       hourglass stiffness scale (N/m), dt the step.
-// Optional, read by the solver's step bound (solver.hpp) when present:
+// Optional, read by the solver's step bound (element_loop.hpp) when present:
 //   h.stiffness_N_m(k)              the generalized stiffness dQ_a/d(int q_a) (stiffness forms)
 //   h.damping_N_s_m(rho, c, V)      the generalized damping dQ_a/dq_a (viscous forms)
 #pragma once
