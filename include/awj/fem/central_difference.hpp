@@ -8,7 +8,7 @@
 // the rigid walls stop the nodes that would cross them, the spheres and the nodes move, and the
 // forces of t^{n+1} are evaluated (element_loop.hpp). The work of the external, contact and
 // coupling forces is booked by the trapezoidal rule over the step; the kinetic energy of t^n
-// is the mean of the two half-step velocities'.
+// is computed from the mean of the two half-step velocities.
 #pragma once
 
 #include "solver.hpp"

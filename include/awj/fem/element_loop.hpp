@@ -32,7 +32,7 @@
 // After the loop: the failed elements erode (erosion.hpp), the hourglass checks run (checks.hpp),
 // the sphere contact forces are found (surface_contact.hpp) and the nodal accelerations gathered.
 // The loop over elements and the gather over nodes are parallel; each node sums its elements'
-// forces in a fixed order, so the result does not depend on the number of threads.
+// forces in a fixed order, so the nodal forces do not depend on the number of threads.
 #pragma once
 
 #include "solver.hpp"

@@ -31,8 +31,9 @@
 // dashpots, checks the energy balance of t^n, stops the nodes at the rigid walls and moves the
 // spheres and nodes; compute_forces() then evaluates the elements at t^n+1, erodes the failed
 // ones, runs the hourglass checks and the sphere contact, gathers the nodal accelerations and
-// sets the step bound. The parallel loops are gathers or exact reductions over fixed partitions:
-// the results do not depend on the number of threads beyond round-off of the energy sums.
+// sets the step bound. The element loop and the nodal loops run in parallel (OpenMP, above 512
+// elements or 4096 nodes): each element and node is computed by one thread, the energy and work
+// sums are reductions (their round-off depends on the number of threads).
 //
 // Each part header includes this one, and this one includes every part at its end, so that
 // whichever is included first the class and all of its members are defined.
