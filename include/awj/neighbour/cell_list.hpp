@@ -19,7 +19,21 @@
 //    binary search in the row (memory ~ N). grid_layout::automatic picks dense unless the box has
 //    many more cells than particles or the dense arrays would exceed the memory budget.
 //
+// This header holds the class (its API, its grid and state, the small cell and range helpers of
+// the queries); the longer methods are in the files named for them:
+//   counting_sort.hpp           the stable parallel counting sort of the build
+//   cell_list/build.hpp         build(), the sparse grid's rows and hash table, morton_order()
+//   cell_list/queries.hpp       for_each_neighbour, for_each_neighbour_of_point, the pair loops of
+//                               for_each_pair and reduce_pairs
+//   cell_list/lists.hpp         neighbour_lists, half_neighbour_lists (portable two-pass CSR),
+//                               layer_starts
+//   cell_list/lists_avx512.hpp  the AVX-512 kernels of the two list passes
+//
 // Thread safety: queries are const and may run concurrently with each other; build may not.
+//
+// Each part header includes this one, and this one includes every part at its end, so that
+// whichever is included first the class and all of its members are defined. The members are
+// defined inline, as a definition in the class would be.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -56,6 +70,7 @@
 #include "../core/errors.hpp"
 #include "../core/openmp.hpp"
 #include "../core/types.hpp"
+#include "counting_sort.hpp"
 #include "csr.hpp"
 #include "distance.hpp"
 #include "radii.hpp"
@@ -95,68 +110,8 @@ inline bool cpu_has_avx512() noexcept {
 }
 #endif
 
-using awj::detail::team_size;
-using awj::detail::thread_count;
-using awj::detail::thread_id;
-
-/// Stable, deterministic, parallel counting sort of the permutation `in` by digit(in[k]) in
-/// [0, bins): out receives the sorted permutation; if start is non-null, start[b] is the first
-/// position of bin b (size bins + 1). hist is scratch (resized to threads * bins).
-template <class Digit>
-void counting_sort(std::span<const index_t> in, std::span<index_t> out, std::size_t bins, Digit digit,
-                   std::vector<index_t>& hist, std::vector<index_t>* start) {
-  const index_t n = static_cast<index_t>(in.size());
-  const int T = std::max(1, std::min(thread_count(), static_cast<int>(n / 4096) + 1));
-  hist.assign(static_cast<std::size_t>(T) * bins, 0);
-  std::vector<index_t> block_sum(static_cast<std::size_t>(T) + 1, 0);
-  if (start) start->assign(bins + 1, 0);
-#ifdef _OPENMP
-#pragma omp parallel num_threads(T)
-#endif
-  {
-    const int nt = team_size();
-    const int t = thread_id();
-    const index_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    index_t* h = hist.data() + static_cast<std::size_t>(t) * bins;
-    for (index_t k = lo; k < hi; ++k) ++h[digit(in[static_cast<std::size_t>(k)])];
-#ifdef _OPENMP
-#pragma omp barrier
-#endif
-    // Exclusive scan over (bin, thread), bins split into nt blocks.
-    const std::size_t b0 = bins * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t b1 = bins * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    index_t s = 0;
-    for (std::size_t b = b0; b < b1; ++b)
-      for (int u = 0; u < nt; ++u) s += hist[static_cast<std::size_t>(u) * bins + b];
-    block_sum[static_cast<std::size_t>(t) + 1] = s;
-#ifdef _OPENMP
-#pragma omp barrier
-#pragma omp single
-#endif
-    for (int u = 0; u < nt; ++u) block_sum[static_cast<std::size_t>(u) + 1] += block_sum[static_cast<std::size_t>(u)];
-    // (implicit barrier after single)
-    s = block_sum[static_cast<std::size_t>(t)];
-    for (std::size_t b = b0; b < b1; ++b) {
-      if (start) (*start)[b] = s;
-      for (int u = 0; u < nt; ++u) {
-        index_t& c = hist[static_cast<std::size_t>(u) * bins + b];
-        const index_t cnt = c;
-        c = s;
-        s += cnt;
-      }
-    }
-#ifdef _OPENMP
-#pragma omp barrier
-#endif
-    for (index_t k = lo; k < hi; ++k) {
-      const index_t v = in[static_cast<std::size_t>(k)];
-      out[static_cast<std::size_t>(h[digit(v)]++)] = v;
-    }
-  }
-  if (start) (*start)[bins] = n;
-}
-
 }  // namespace detail
+
 
 template <int Dim>
 class CellList {
@@ -181,139 +136,8 @@ class CellList {
   /// cell_size). The span must stay valid until the next build. Throws awj::invalid_argument on a
   /// non-finite position (naming the first such particle), a non-positive cell size, or a grid
   /// over the memory budget. O(N) and parallel.
-  void build(std::span<const point> x, real cell_size) {
-    require_positive("cell_size", cell_size);
-    x_ = x;
-    cell_size_ = cell_size;
-    const index_t n = static_cast<index_t>(x.size());
-    // Non-finite positions (lowest index reported) and the bounding box, in one parallel pass.
-    index_t bad = n;
-    std::array<real, Dim> lo, hi;
-    lo.fill(std::numeric_limits<real>::infinity());
-    hi.fill(-std::numeric_limits<real>::infinity());
-    {
-      real* lop = lo.data();
-      real* hip = hi.data();
-#ifdef _OPENMP
-#pragma omp parallel for reduction(min : bad) reduction(min : lop[:Dim]) reduction(max : hip[:Dim]) if (n > 20000)
-#endif
-      for (index_t i = 0; i < n; ++i) {
-        const point& p = x[static_cast<std::size_t>(i)];
-        if (!p.allFinite()) {
-          bad = std::min(bad, i);
-          continue;
-        }
-        for (int d = 0; d < Dim; ++d) {
-          lop[d] = std::min(lop[d], p[d]);
-          hip[d] = std::max(hip[d], p[d]);
-        }
-      }
-    }
-    if (bad < n)
-      throw invalid_argument("position of particle " + std::to_string(bad), "non-finite", "finite coordinates");
-    order_.resize(static_cast<std::size_t>(n));
-    for (int d = 0; d < Dim; ++d) xs_[static_cast<std::size_t>(d)].resize(static_cast<std::size_t>(n));
-    if (n == 0) {
-      dense_ = true;
-      ncell_.fill(1);
-      cell_start_.assign(2, 0);
-      rows_.clear();
-      row_cells_.clear();
-      return;
-    }
-    // Grid geometry. The coarse cell H is a hair wider than cell_size so that a window of
-    // radius + rounding slack (tol_) around a cell never reaches beyond the next row of cells:
-    // the neighbours of a particle are always in the 3 (3x3) rows around its own and within
-    // x_subdivision fine cells along x.
-    real maxabs = 0;
-    for (int d = 0; d < Dim; ++d)
-      maxabs = std::max({maxabs, std::abs(lo[static_cast<std::size_t>(d)]), std::abs(hi[static_cast<std::size_t>(d)])});
-    // Rounding slack for the window computations: far below any physical length, far above the
-    // rounding error of coordinate arithmetic at this magnitude.
-    tol_ = 1e-9 * cell_size + 64 * std::numeric_limits<real>::epsilon() * (maxabs + cell_size);
-    const real H = cell_size * (1 + 1e-6) + 2 * tol_;
-    for (int d = 0; d < Dim; ++d) {
-      lo_[static_cast<std::size_t>(d)] = lo[static_cast<std::size_t>(d)];
-      const real h = d == 0 ? H / opt_.x_subdivision : H;
-      h_[static_cast<std::size_t>(d)] = h;
-      inv_h_[static_cast<std::size_t>(d)] = 1 / h;
-      const real cells = std::floor((hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)]) * inv_h_[static_cast<std::size_t>(d)]) + 1;
-      if (!(cells < 2147483647.0))
-        throw invalid_argument("cell_size", cell_size,
-                               "large enough for < 2^31 cells along each axis (extent along axis " + std::to_string(d) +
-                                   " is " + awj::detail::to_text(hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)]) + " m)");
-      ncell_[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(cells);
-    }
-    long double total = 1;
-    for (int d = 0; d < Dim; ++d) total *= static_cast<long double>(ncell_[static_cast<std::size_t>(d)]);
-    if (!(total < 4.0e18L))
-      throw invalid_argument("cell_size", cell_size, "large enough that the bounding box holds < 4e18 cells");
-    const std::uint64_t ncells = static_cast<std::uint64_t>(total);
-
-    // Dense or sparse.
-    const int T = detail::thread_count();
-    const long double dense_bytes = (static_cast<long double>(ncells) + 1) * sizeof(index_t) * (1 + T);
-    const bool fits = dense_bytes <= static_cast<long double>(opt_.memory_budget_bytes);
-    if (opt_.layout == grid_layout::dense && !fits)
-      throw invalid_argument("dense grid memory (bytes)", awj::detail::to_text(static_cast<double>(dense_bytes)),
-                             "<= grid_options.memory_budget_bytes = " + std::to_string(opt_.memory_budget_bytes) +
-                                 " (use grid_layout::sparse or a larger cell size)");
-    const bool wasteful = static_cast<long double>(ncells) > opt_.dense_cells_per_particle * static_cast<long double>(n) + 65536.0L;
-    dense_ = opt_.layout == grid_layout::dense || (opt_.layout == grid_layout::automatic && fits && !wasteful);
-
-    // Cell keys.
-    keys_.resize(static_cast<std::size_t>(n));
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 20000)
-#endif
-    for (index_t i = 0; i < n; ++i) keys_[static_cast<std::size_t>(i)] = key_of(x[static_cast<std::size_t>(i)]);
-
-    // Sort.
-    tmp_.resize(static_cast<std::size_t>(n));
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 20000)
-#endif
-    for (index_t i = 0; i < n; ++i) tmp_[static_cast<std::size_t>(i)] = i;
-    if (dense_) {
-      const std::uint64_t* kp = keys_.data();
-      detail::counting_sort(std::span<const index_t>(tmp_), std::span<index_t>(order_), static_cast<std::size_t>(ncells),
-                            [kp](index_t i) { return static_cast<std::size_t>(kp[i]); }, hist_, &cell_start_);
-      rows_.clear();
-      row_cells_.clear();
-    } else {
-      int bits = 0;
-      while (bits < 64 && (ncells - 1) >> bits) ++bits;
-      const int passes = std::max(1, (bits + 15) / 16);
-      const std::uint64_t* kp = keys_.data();
-      std::vector<index_t>* src = &tmp_;
-      std::vector<index_t>* dst = &order_;
-      for (int p = 0; p < passes; ++p) {
-        const int shift = 16 * p;
-        detail::counting_sort(std::span<const index_t>(*src), std::span<index_t>(*dst), 65536,
-                              [kp, shift](index_t i) { return static_cast<std::size_t>((kp[i] >> shift) & 0xFFFFu); }, hist_,
-                              nullptr);
-        std::swap(src, dst);
-      }
-      if (src != &order_) order_.swap(*src);
-      cell_start_.clear();
-    }
-    // Sorted structure-of-arrays copy of the positions (and, for the sparse grid, the cell x-index).
-    if (!dense_) sorted_cx_.resize(static_cast<std::size_t>(n));
-    sorted_key_.resize(static_cast<std::size_t>(n));
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 20000)
-#endif
-    for (index_t k = 0; k < n; ++k) {
-      const index_t i = order_[static_cast<std::size_t>(k)];
-      const point& p = x[static_cast<std::size_t>(i)];
-      for (int d = 0; d < Dim; ++d) xs_[static_cast<std::size_t>(d)][static_cast<std::size_t>(k)] = p[d];
-      sorted_key_[static_cast<std::size_t>(k)] = keys_[static_cast<std::size_t>(i)];
-      if (!dense_)
-        sorted_cx_[static_cast<std::size_t>(k)] =
-            static_cast<std::int32_t>(keys_[static_cast<std::size_t>(i)] % static_cast<std::uint64_t>(ncell_[0]));
-    }
-    if (!dense_) build_rows();
-  }
+  /// (cell_list/build.hpp)
+  void build(std::span<const point> x, real cell_size);
 
   index_t size() const noexcept { return static_cast<index_t>(order_.size()); }
   real cell_size() const noexcept { return cell_size_; }
@@ -339,45 +163,8 @@ class CellList {
   /// given to build) of the k-th particle when sorted by the Morton code of its cell of size
   /// cell_size (ties in cell order). O(N): LSD radix sort, parallel. Use with SoA::permute (then
   /// rebuild): neighbours in space become neighbours in memory along all axes, not only x.
-  void morton_order(std::vector<index_t>& new_to_old) const {
-    const index_t n = size();
-    const int bits_per_axis = Dim == 3 ? 21 : 31;
-    std::array<std::int64_t, Dim> coarse{};
-    for (int d = 0; d < Dim; ++d) {
-      coarse[static_cast<std::size_t>(d)] = d == 0 ? (ncell_[0] + opt_.x_subdivision - 1) / opt_.x_subdivision : ncell_[static_cast<std::size_t>(d)];
-      if (n > 0 && coarse[static_cast<std::size_t>(d)] > (std::int64_t{1} << bits_per_axis))
-        throw invalid_argument("cells along axis " + std::to_string(d) + " for a Morton order", coarse[static_cast<std::size_t>(d)],
-                               "<= 2^" + std::to_string(bits_per_axis));
-    }
-    std::vector<std::uint64_t> code(static_cast<std::size_t>(n));
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 20000)
-#endif
-    for (index_t k = 0; k < n; ++k) {
-      const point p = sorted_point(k);
-      std::uint64_t c = 0;
-      for (int d = 0; d < Dim; ++d) {
-        std::uint64_t v = static_cast<std::uint64_t>(cell_coord(d, p[d]));
-        if (d == 0) v /= static_cast<std::uint64_t>(opt_.x_subdivision);
-        c |= spread_bits(v) << d;
-      }
-      code[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] = c;
-    }
-    std::uint64_t maxcode = 0;
-    for (int d = 0; d < Dim; ++d) maxcode |= spread_bits(static_cast<std::uint64_t>(std::max<std::int64_t>(coarse[static_cast<std::size_t>(d)] - 1, 0))) << d;
-    int bits = 0;
-    while (bits < 64 && (maxcode >> bits)) ++bits;
-    const int passes = std::max(1, (bits + 15) / 16);
-    std::vector<index_t> a(order_.begin(), order_.end()), b(static_cast<std::size_t>(n)), hist;
-    const std::uint64_t* cp = code.data();
-    for (int pass = 0; pass < passes; ++pass) {
-      const int shift = 16 * pass;
-      detail::counting_sort(std::span<const index_t>(a), std::span<index_t>(b), 65536,
-                            [cp, shift](index_t i) { return static_cast<std::size_t>((cp[i] >> shift) & 0xFFFFu); }, hist, nullptr);
-      a.swap(b);
-    }
-    new_to_old.swap(a);
-  }
+  /// (cell_list/build.hpp)
+  void morton_order(std::vector<index_t>& new_to_old) const;
 
   /// Visit each unordered pair (i < j) with |x_i - x_j| < radius once: f(i, j, x_i - x_j, r^2).
   /// Serial (f may scatter to both i and j); pairs come in cell order.
@@ -418,29 +205,7 @@ class CellList {
   /// Parallel over i (a gather: f may write to particle i's data only); for each i the
   /// neighbours come in the same order as in neighbour_lists, for any thread count.
   template <class F>
-  void for_each_neighbour(real radius, F&& f) const {
-    const real r2max = check_radius(radius);
-    const index_t n = size();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) {
-      const index_t kb = blk * kBlock, ke = std::min(n, kb + kBlock);
-      for_each_cell(kb, ke, [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          const index_t i = order_[static_cast<std::size_t>(k)];
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = be[2 * r]; m < be[2 * r + 1]; ++m) {
-              const point p = sorted_point(m);
-              const real r2 = squared_distance<Dim>(q, p);
-              if (r2 < r2max && m != k) f(i, order_[static_cast<std::size_t>(m)], point(q - p), r2);
-            }
-        }
-      });
-    }
-  }
+  void for_each_neighbour(real radius, F&& f) const;
 
   /// Full neighbour lists in CSR form (i never in its own list). Parallel; the lists are in cell
   /// order of the neighbours (deterministic, identical for any thread count), not sorted by index.
@@ -466,21 +231,7 @@ class CellList {
   index_t layer_count() const noexcept { return size() == 0 ? 0 : static_cast<index_t>(ncell_[Dim - 1]); }
   /// out[L] = first position in cell_order() of layer L (L = 0..layer_count(); out[layers] = size()).
   /// Each layer is at least cell_size thick.
-  void layer_starts(std::vector<index_t>& out) const {
-    const index_t nl = layer_count();
-    out.resize(static_cast<std::size_t>(nl) + 1);
-    std::uint64_t per_layer = 1;
-    for (int d = 0; d < Dim - 1; ++d) per_layer *= static_cast<std::uint64_t>(ncell_[static_cast<std::size_t>(d)]);
-    const std::uint64_t* key = sorted_key_.data();
-    const index_t n = size();
-    index_t k = 0;
-    for (index_t L = 0; L <= nl; ++L) {
-      const std::uint64_t first = static_cast<std::uint64_t>(L) * per_layer;
-      while (k < n && key[k] < first) ++k;
-      out[static_cast<std::size_t>(L)] = k;
-    }
-    out[static_cast<std::size_t>(nl)] = n;
-  }
+  void layer_starts(std::vector<index_t>& out) const;
 
   /// Same with per-particle radii: j in i's list when |x_i - x_j| < c_ij (symmetric).
   template <csr_index Index>
@@ -493,41 +244,13 @@ class CellList {
   /// Visit every indexed point j with |q - x_j| < radius: f(j, q - x_j, r^2). q may be anywhere,
   /// also outside the indexed bounding box.
   template <class F>
-  void for_each_neighbour_of_point(const point& q, real radius, F&& f) const {
-    const real r2max = check_radius(radius);
-    if (!q.allFinite()) throw invalid_argument("query point", "non-finite", "finite coordinates");
-    visit_ranges(q, radius, [&](index_t b, index_t e) {
-      for (index_t m = b; m < e; ++m) {
-        const point p = sorted_point(m);
-        const real r2 = squared_distance<Dim>(q, p);
-        if (r2 < r2max) f(order_[static_cast<std::size_t>(m)], point(q - p), r2);
-      }
-    });
-  }
+  void for_each_neighbour_of_point(const point& q, real radius, F&& f) const;
   /// A query point of radius rq against per-particle radii: every j with |q - x_j| <
   /// combine(rq, r_j) + skin. The search window is the cell size; a candidate whose cut-off
   /// exceeds it is reported as an error (the radii themselves are validated by the pair and list
   /// queries, which are O(N) anyway; call v.validate(size()) once if only point queries are used).
   template <class F>
-  void for_each_neighbour_of_point(const point& q, real rq, const variable_radius& v, F&& f) const {
-    check_radius(rq);
-    if (v.radius.size() != order_.size())
-      throw invalid_argument("number of radii", v.radius.size(), "equal to the number of particles " + std::to_string(order_.size()));
-    if (!q.allFinite()) throw invalid_argument("query point", "non-finite", "finite coordinates");
-    const real c2max = cell_size_ * cell_size_;
-    visit_ranges(q, cell_size_, [&](index_t b, index_t e) {
-      for (index_t m = b; m < e; ++m) {
-        const point p = sorted_point(m);
-        const real r2 = squared_distance<Dim>(q, p);
-        const index_t j = order_[static_cast<std::size_t>(m)];
-        const real c2 = v.cut2(rq, v.radius[static_cast<std::size_t>(j)]);
-        if (!(c2 <= c2max))
-          throw invalid_argument("pair cut-off of the query and particle " + std::to_string(j), std::sqrt(c2),
-                                 "(0, cell_size = " + awj::detail::to_text(cell_size_) + "]");
-        if (r2 < c2) f(j, point(q - p), r2);
-      }
-    });
-  }
+  void for_each_neighbour_of_point(const point& q, real rq, const variable_radius& v, F&& f) const;
 
  private:
   struct row_entry {
@@ -554,37 +277,7 @@ class CellList {
   /// Full (Half = false) or half lists (only partners later in cell order) within radius:
   /// two passes over blocks of kBlock sorted particles, sizes then fill.
   template <bool Half, class Index>
-  void lists_impl(real radius, BasicCSR<Index>& out) const {
-    const real r2max = check_radius(radius);
-    check_index_width<Index>();
-    const index_t n = size();
-    out.offsets.resize(static_cast<std::size_t>(n) + 1);
-    out.offsets[0] = 0;
-    if (!simd_enabled()) return lists_generic<Half>(uniform_cut{r2max}, out);
-#if AWJ_NEIGHBOUR_AVX512
-    index_t* off = out.offsets.data();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-    const std::size_t T = static_cast<std::size_t>(detail::thread_count());
-    if (mask_buf_.size() < T) mask_buf_.resize(T);
-    mask_at_.resize(static_cast<std::size_t>(nblk));
-    for (auto& b : mask_used_) b = 0;
-    mask_used_.resize(T, 0);
-    // Pass 1: list sizes (and hit masks).
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) count_block_avx512<Half>(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), r2max, off);
-    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
-    out.indices.resize(static_cast<std::size_t>(off[n]));
-    Index* idx = out.indices.data();
-    const Index* ord = sorted_order<Index>();
-    // Pass 2: fill each list at its place.
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) fill_block_avx512<Half>(blk, blk * kBlock, std::min(n, (blk + 1) * kBlock), off, ord, idx);
-#endif
-  }
+  void lists_impl(real radius, BasicCSR<Index>& out) const;
   template <class Index>
   void check_index_width() const {
     if constexpr (sizeof(Index) < sizeof(index_t))
@@ -594,19 +287,7 @@ class CellList {
   }
   /// The cell order as Index values (the 32-bit copy is made on demand, O(N) and parallel).
   template <class Index>
-  const Index* sorted_order() const {
-    if constexpr (sizeof(Index) == sizeof(index_t)) {
-      return order_.data();
-    } else {
-      const index_t n = size();
-      order32_.resize(static_cast<std::size_t>(n));
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 20000)
-#endif
-      for (index_t k = 0; k < n; ++k) order32_[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(order_[static_cast<std::size_t>(k)]);
-      return order32_.data();
-    }
-  }
+  const Index* sorted_order() const;
 
   real check_radius(real radius) const {
     require_positive("neighbour search radius", radius);
@@ -791,106 +472,15 @@ class CellList {
   }
 
   template <class Cut2, class F>
-  void pairs_impl(Cut2 cut2, F& f) const {
-    for_each_cell(0, size(), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-      for (index_t k = cb; k < ce; ++k) {
-        const point q = sorted_point(k);
-        const index_t ik = order_[static_cast<std::size_t>(k)];
-        for (int r = 0; r < nr; ++r)
-          for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m) {
-            const point p = sorted_point(m);
-            const real r2 = squared_distance<Dim>(q, p);
-            if (r2 < cut2(k, m)) {
-              const index_t im = order_[static_cast<std::size_t>(m)];
-              if (ik < im)
-                f(ik, im, point(q - p), r2);
-              else
-                f(im, ik, point(p - q), r2);
-            }
-          }
-      }
-    });
-  }
-
+  void pairs_impl(Cut2 cut2, F& f) const;
   template <class Cut2, class T, class F, class Combine>
-  T reduce_pairs_impl(Cut2 cut2, T init, F& f, Combine& combine) const {
-    const index_t n = size();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-    std::vector<T> part(static_cast<std::size_t>(nblk), init);
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk) {
-      // Locals, not references into shared data: the outlined parallel body keeps them in registers.
-      T acc = init;
-      const Cut2 cut = cut2;
-      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          const index_t ik = order_[static_cast<std::size_t>(k)];
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = std::max(be[2 * r], k + 1); m < be[2 * r + 1]; ++m) {
-              const point p = sorted_point(m);
-              const real r2 = squared_distance<Dim>(q, p);
-              if (r2 < cut(k, m)) {
-                const index_t im = order_[static_cast<std::size_t>(m)];
-                if (ik < im)
-                  f(acc, ik, im, point(q - p), r2);
-                else
-                  f(acc, im, ik, point(p - q), r2);
-              }
-            }
-        }
-      });
-      part[static_cast<std::size_t>(blk)] = std::move(acc);
-    }
-    T total = std::move(init);
-    for (auto& b : part) total = combine(std::move(total), b);
-    return total;
-  }
+  T reduce_pairs_impl(Cut2 cut2, T init, F& f, Combine& combine) const;
 
   /// Two-pass CSR (sizes, prefix sum, fill), parallel over blocks of cells: the portable path.
   /// Half: for sorted point k only the candidates m > k (the ranges are in cell order: those
   /// before k's own row are skipped whole, its own row from k + 1).
   template <bool Half, class Cut2, class Index>
-  void lists_generic(Cut2 cut2, BasicCSR<Index>& out) const {
-    const index_t n = size();
-    out.offsets.resize(static_cast<std::size_t>(n) + 1);
-    out.offsets[0] = 0;
-    index_t* off = out.offsets.data();
-    const index_t nblk = (n + kBlock - 1) / kBlock;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk)
-      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          index_t c = 0;
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < be[2 * r + 1]; ++m)
-              c += squared_distance<Dim>(q, sorted_point(m)) < cut2(k, m);
-          off[order_[static_cast<std::size_t>(k)] + 1] = Half ? c : c - 1;  // full: minus itself (distance 0 < cut)
-        }
-      });
-    for (index_t i = 0; i < n; ++i) off[i + 1] += off[i];
-    out.indices.resize(static_cast<std::size_t>(off[n]));
-    Index* idx = out.indices.data();
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
-#endif
-    for (index_t blk = 0; blk < nblk; ++blk)
-      for_each_cell(blk * kBlock, std::min(n, (blk + 1) * kBlock), [&](index_t cb, index_t ce, const index_t* be, int nr) {
-        for (index_t k = cb; k < ce; ++k) {
-          const point q = sorted_point(k);
-          Index* dst = idx + off[order_[static_cast<std::size_t>(k)]];
-          for (int r = 0; r < nr; ++r)
-            for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < be[2 * r + 1]; ++m)
-              if (m != k && squared_distance<Dim>(q, sorted_point(m)) < cut2(k, m))
-                *dst++ = static_cast<Index>(order_[static_cast<std::size_t>(m)]);
-        }
-      });
-  }
+  void lists_generic(Cut2 cut2, BasicCSR<Index>& out) const;
 
 #if AWJ_NEIGHBOUR_AVX512
   // AVX-512 kernels (chosen at run time when the CPU has AVX-512F): 8 candidates per step, masked
@@ -928,117 +518,11 @@ class CellList {
   /// calling thread's mask buffer so that pass 2 does not recompute distances. Half: only the
   /// candidates m > k (pass 2 recomputes the same per-particle range starts).
   template <bool Half>
-  AWJ_NEIGHBOUR_AVX512_TARGET void count_block_avx512(index_t blk, index_t kb, index_t ke, real r2max, index_t* off) const {
-    const __m512d r2v = _mm512_set1_pd(r2max);
-    const real* X[Dim];
-    for (int d = 0; d < Dim; ++d) X[d] = xs_[static_cast<std::size_t>(d)].data();
-    const index_t* ord = order_.data();
-    const std::size_t t = static_cast<std::size_t>(detail::thread_id());
-    std::vector<std::uint8_t>& buf = mask_buf_[t];
-    std::size_t pos = mask_used_[t];
-    mask_at_[static_cast<std::size_t>(blk)] = {t, pos};
-    // (no lambda here: a lambda would not inherit the target attribute)
-    index_t be[2 * kMaxRanges];
-    const std::uint64_t* key = sorted_key_.data();
-    for (index_t cb = kb, ce; cb < ke; cb = ce) {
-      ce = cb + 1;
-      while (ce < ke && key[ce] == key[cb]) ++ce;
-      const int nr = cell_ranges(cb, be);
-      std::size_t steps = 0;
-      for (int r = 0; r < nr; ++r) steps += static_cast<std::size_t>((be[2 * r + 1] - be[2 * r] + 7) / 8);
-      // Record of the cell for pass 2: [cell end, nr, ranges], then the masks.
-      const std::size_t head = sizeof(index_t) * (2 + 2 * static_cast<std::size_t>(nr));
-      const std::size_t need = pos + head + steps * static_cast<std::size_t>(ce - cb);
-      if (buf.size() < need) buf.resize(std::max(need, 2 * buf.size()));
-      {
-        const index_t h2[2] = {ce, nr};
-        std::memcpy(buf.data() + pos, h2, sizeof h2);
-        std::memcpy(buf.data() + pos + sizeof h2, be, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
-      }
-      std::uint8_t* mk = buf.data() + pos + head;
-      // Full lists: the cell's own particles are all in one range rs; its masks start at step
-      // s0 of each particle's mask sequence. Each particle's own bit is cleared after the loop
-      // (it is always a hit: distance 0 < radius), which keeps the inner loop free of that test.
-      // Half lists start after the particle and never meet it.
-      int rs = 0;
-      std::size_t s0 = 0;
-      if constexpr (!Half)
-        while (rs < nr && !(be[2 * rs] <= cb && cb < be[2 * rs + 1])) s0 += static_cast<std::size_t>((be[2 * rs + 1] - be[2 * rs] + 7) / 8), ++rs;
-      for (index_t k = cb; k < ce; ++k) {
-        __m512d qv[Dim];
-        for (int d = 0; d < Dim; ++d) qv[d] = _mm512_set1_pd(X[d][k]);
-        std::uint8_t* const mine = mk;
-        int c = 0;
-        for (int r = 0; r < nr; ++r) {
-          const index_t e = be[2 * r + 1];
-          index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r];
-          for (; m + 8 <= e; m += 8) {
-            const __mmask8 hit = _mm512_cmp_pd_mask(d2_8(qv, X, m), r2v, _CMP_LT_OQ);
-            *mk++ = static_cast<std::uint8_t>(hit);
-            c += __builtin_popcount(static_cast<unsigned>(hit));
-          }
-          if (m < e) {
-            const __mmask8 lm = static_cast<__mmask8>((1u << (e - m)) - 1u);
-            const __mmask8 hit = _mm512_mask_cmp_pd_mask(lm, d2_8(qv, X, m, lm), r2v, _CMP_LT_OQ);
-            *mk++ = static_cast<std::uint8_t>(hit);
-            c += __builtin_popcount(static_cast<unsigned>(hit));
-          }
-        }
-        if constexpr (Half) {
-          (void)mine;
-          off[ord[k] + 1] = c;
-        } else {
-          const index_t o = k - be[2 * rs];
-          mine[s0 + static_cast<std::size_t>(o / 8)] &= static_cast<std::uint8_t>(~(1u << (o % 8)));
-          off[ord[k] + 1] = c - 1;  // minus itself
-        }
-      }
-      pos = static_cast<std::size_t>(mk - buf.data());  // = need for full lists; need is an upper bound for half ones
-    }
-    mask_used_[t] = pos;
-  }
+  AWJ_NEIGHBOUR_AVX512_TARGET void count_block_avx512(index_t blk, index_t kb, index_t ke, real r2max, index_t* off) const;
   /// Pass 2: each list written at its place from the stored hit masks.
   template <bool Half, class Index>
   AWJ_NEIGHBOUR_AVX512_TARGET void fill_block_avx512(index_t blk, index_t kb, index_t ke, const index_t* off, const Index* ord,
-                                                     Index* idx) const {
-    const auto at = mask_at_[static_cast<std::size_t>(blk)];
-    const std::uint8_t* mk = mask_buf_[at.first].data() + at.second;
-    index_t be[2 * kMaxRanges];
-    for (index_t cb = kb, ce; cb < ke; cb = ce) {
-      index_t h2[2];
-      std::memcpy(h2, mk, sizeof h2);
-      ce = h2[0];
-      const int nr = static_cast<int>(h2[1]);
-      std::memcpy(be, mk + sizeof h2, sizeof(index_t) * 2 * static_cast<std::size_t>(nr));
-      mk += sizeof h2 + sizeof(index_t) * 2 * static_cast<std::size_t>(nr);
-      for (index_t k = cb; k < ce; ++k) {
-        const index_t i = order_[static_cast<std::size_t>(k)];
-        Index* dst = idx + off[i];
-        Index* const end = idx + off[i + 1];
-        for (int r = 0; r < nr; ++r) {
-          const index_t e = be[2 * r + 1];
-          for (index_t m = Half ? std::max(be[2 * r], k + 1) : be[2 * r]; m < e; m += 8) {
-            const __mmask8 hit = static_cast<__mmask8>(*mk++);
-            const int p = __builtin_popcount(static_cast<unsigned>(hit));
-            if constexpr (sizeof(Index) == 8) {
-              const __m512i packed = _mm512_maskz_compress_epi64(hit, _mm512_maskz_loadu_epi64(hit, ord + m));
-              if (end - dst >= 8)  // a full store stays inside this list (the tail is rewritten)
-                _mm512_storeu_si512(static_cast<void*>(dst), packed);
-              else
-                _mm512_mask_storeu_epi64(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
-            } else {
-              const __m256i packed = _mm256_maskz_compress_epi32(hit, _mm256_maskz_loadu_epi32(hit, ord + m));
-              if (end - dst >= 8)
-                _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), packed);
-              else
-                _mm256_mask_storeu_epi32(dst, static_cast<__mmask8>((1u << p) - 1u), packed);
-            }
-            dst += p;
-          }
-        }
-      }
-    }
-  }
+                                                     Index* idx) const;
 #endif
 
   /// The bits of v spread to every Dim-th bit (Morton interleaving).
@@ -1068,43 +552,8 @@ class CellList {
     k ^= k >> 33;
     return k;
   }
-  void build_rows() {
-    rows_.clear();
-    row_cells_.clear();
-    const index_t n = size();
-    const std::uint64_t nx = static_cast<std::uint64_t>(ncell_[0]);
-    index_t k = 0;
-    while (k < n) {
-      const std::uint64_t r = keys_[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] / nx;
-      index_t e = k + 1;
-      while (e < n && keys_[static_cast<std::size_t>(order_[static_cast<std::size_t>(e)])] / nx == r) ++e;
-      row_entry re{r, k, e};
-      re.cx0 = sorted_cx_[static_cast<std::size_t>(k)];
-      re.cx1 = sorted_cx_[static_cast<std::size_t>(e - 1)];
-      // A row whose occupied x-extent is short compared with its particles gets an array of cell
-      // starts over that extent (O(1) windows); a row with far-apart particles keeps the binary
-      // search. Either way the memory stays O(N): at most 8 entries per particle + 17 per row.
-      if (re.cx1 - re.cx0 + 1 <= 8 * (e - k) + 16) {
-        re.cells = static_cast<std::int64_t>(row_cells_.size());
-        index_t q = k;
-        for (std::int64_t c = re.cx0; c <= re.cx1 + 1; ++c) {
-          while (q < e && sorted_cx_[static_cast<std::size_t>(q)] < c) ++q;
-          row_cells_.push_back(q);
-        }
-      }
-      rows_.push_back(re);
-      k = e;
-    }
-    std::size_t cap = 16;
-    while (cap < 2 * rows_.size()) cap *= 2;
-    table_.assign(cap, -1);
-    mask_ = cap - 1;
-    for (std::size_t i = 0; i < rows_.size(); ++i) {
-      std::size_t s = hash(rows_[i].row) & mask_;
-      while (table_[s] >= 0) s = (s + 1) & mask_;
-      table_[s] = static_cast<std::int64_t>(i);
-    }
-  }
+  /// The sparse grid: the occupied rows of the sorted keys and their hash table (cell_list/build.hpp).
+  void build_rows();
   const row_entry* find_row(std::uint64_t r) const noexcept {
     std::size_t s = hash(r) & mask_;
     for (;;) {
@@ -1144,3 +593,8 @@ class CellList {
 };
 
 }  // namespace awj::neighbour
+
+#include "cell_list/build.hpp"
+#include "cell_list/lists.hpp"
+#include "cell_list/lists_avx512.hpp"
+#include "cell_list/queries.hpp"
