@@ -147,7 +147,7 @@ void kerf_fem_rows(io::csv_table& t, bool quick) {
     const double R = 0.5 * c.grain_diameter_m, mg = c.grain_density_kg_m3 * 4.0 / 3.0 * units::pi * R * R * R;
     c.mass_flow_kg_s = mg / 1e-6;  // one grain per us: each contact (< 1 us) is over before the next grain
     c.end_time_s = static_cast<double>(m.grains) * 1e-6;
-    c.hourglass_limit = 0.3;  // as the single-grain runs at 600 m/s (docs/validation.md); reported below
+    c.hourglass_limit = 0.3;  // as the single-grain runs at 600 m/s (docs/validation/grain-impact.md); reported below
     plate_stream_result r;
     const double wall_fem = median_wall_s(1, [&] { r = run_plate_stream(c); });
     const double q_fem = r.grains_hit > 0 ? r.eroded_volume_m3 / static_cast<double>(r.grains_hit) : NAN;

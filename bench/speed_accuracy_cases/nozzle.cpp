@@ -117,8 +117,8 @@ void nozzle_mixing_case(awj::io::csv_table& t, bool quick, const std::string& sc
     w.dx_um = dx;
     // the example's two-way feed (10 m/s at the junction): at 30 m/s the first grains reach the jet
     // during the window and at 80 um the SPH density detector stops it 46 us in (measured; the
-    // failure docs/validation.md describes at 55 um); the exit speed does not depend on the feed
-    // (docs/validation.md: the tube erases the entry speed)
+    // failure docs/validation/two-way-window.md describes at 55 um); the exit speed does not depend on the feed
+    // (docs/validation/nozzle-mixing.md: the tube erases the entry speed)
     w.feed_speed_m_s = 10;
     const std::string name = "dx " + fmt(dx) + " um window 50 us";  // no comma: a CSV field
     try {

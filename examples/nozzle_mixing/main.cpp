@@ -67,10 +67,10 @@ int main(int argc, char** argv) try {
   c.dx_um = args.number("--dx-um", 55.0, "two-way: SPH particle spacing (6 across the 0.33 mm jet at 55)", 20.0, 200.0);
   c.window_mm = args.number("--window-mm", 3.0, "two-way: how far the SPH window reaches into the focusing tube", 0.5, 76.0);
   // 700 us: from about 700 us on, grains reach the jet at a steady rate (10-14 per 100 us in the
-  // one-way spin-up, docs/validation.md), so the window opens on a steady grain stream
+  // one-way spin-up, docs/validation/two-way-window.md), so the window opens on a steady grain stream
   c.spinup_us = args.number("--spinup-us", 700.0, "two-way: one-way spin-up before the SPH window (the grain stream reaches the jet)", 0.0, 1e5);
   // 250 us: the window that keeps the default run inside the 10-minute budget (CPU time per us of
-  // window with grains in the jet measured in docs/validation.md, nozzle section: 350 us took
+  // window with grains in the jet measured in docs/validation/two-way-window.md: 350 us took
   // 687 s of CPU in all)
   c.two_way_us = args.number("--two-way-us", 250.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 800.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);

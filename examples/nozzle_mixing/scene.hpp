@@ -210,7 +210,7 @@ inline coupling::prescribed_drag_options drag_options(const nozzle_case& c) {
 inline double garnet_diameter_um(double m_kg) { return 1e6 * coupling::sphere_diameter_m(m_kg, garnet_density_kg_m3); }
 /// Mean diameter of the exited grains of a class, the mean exit speed by diameter band, and class
 /// b minus class a as the class means differ and at equal diameter: the exit slip of a grain grows
-/// with its diameter (docs/validation.md, nozzle section), so a class difference can be a size
+/// with its diameter (docs/validation/nozzle-mixing.md), so a class difference can be a size
 /// difference. Returns the comparison (coupling::compare_classes_at_equal_size).
 inline coupling::class_speed_comparison size_breakdown(io::json_object& s, const std::vector<coupling::grain_exit>& exits) {
   const auto cmp = coupling::compare_classes_at_equal_size(exits, garnet_density_kg_m3);
@@ -289,7 +289,7 @@ inline void tube_strikes_by_class(io::json_object& s, const std::vector<coupling
 // (tens of impacts). 0.5 mm: at least one whole row of the default mesh's faces (0.27 mm on the
 // cone, 0.33 mm on the tube at 48 segments) and narrower than the 1.3 mm gap between the cone's
 // last row and the ring 1.8 mm down the bore that grains leaving the cone's lip strike
-// (docs/validation.md, nozzle section). The chamber, cone and tube are banded; the side inlet
+// (docs/validation/nozzle-mixing.md). The chamber, cone and tube are banded; the side inlet
 // (not a surface of revolution about the axis) and the orifice are not.
 inline constexpr double wear_band_m = 0.5e-3;
 /// The same impact on two facets (coupling::nozzle_tracker_params::same_impact_s): measured in the

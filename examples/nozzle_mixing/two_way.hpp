@@ -1,7 +1,7 @@
 // examples/nozzle_mixing/two_way.hpp: rung (iii), SPH water and DEM grains coupled both ways, in
 // a window of space and time that fits the 10-minute budget on two cores (docs/coupling.md).
 //
-// The whole nozzle at a useful spacing does not fit (about 2.4e10 particle-steps, docs/validation.md),
+// The whole nozzle at a useful spacing does not fit (about 2.4e10 particle-steps, docs/validation/two-way-window.md),
 // so the two-way physics runs where the grains meet the jet, with the one-way rung on either side:
 //   A. spin-up, one-way (DEM in the prescribed jet): grains fed through the side inlet until the
 //      grain stream reaches the jet at a steady rate (--spinup-us);
@@ -227,7 +227,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, Exchange
   // the jet is a free column of the orifice diameter at the jet speed in both rungs between the
   // roof and the first grain it meets, so the SPH can start above the highest point where grains
   // meet it (measured: the first contacts of 78 grains in a 1200 us one-way spin-up all lay at
-  // z >= 6.4 mm; docs/validation.md). Grains that come near the axis above the inflow plane during
+  // z >= 6.4 mm; docs/validation/two-way-window.md). Grains that come near the axis above the inflow plane during
   // the window are counted (two_way.grains_near_axis_above_inflow): there the model has no water.
   const double z_in = std::max<double>(nz.z_chamber_top_m, o.inflow_mm * 1e-3);
   if (!(z_in < nz.z_tube_start_m)) throw invalid_argument("--two-way-inflow-mm", o.inflow_mm, "< the tube entrance, " + io::csv_table::format(units::to_mm(nz.z_tube_start_m)) + " mm");

@@ -681,7 +681,7 @@ std::vector<coupling::grain_exit> two_class_exits(std::uint64_t seed, int n, dou
 }  // namespace
 
 TEST_CASE("coupling: class comparison at equal size - exact on a noise-free line - its 2-standard-error test false-alarms at about 5 % - it sees through the classes' size difference") {
-  const double rho = 4100, slope = -0.15e6;  // the nozzle run's -0.15 m/s per um (docs/validation.md)
+  const double rho = 4100, slope = -0.15e6;  // the nozzle run's -0.15 m/s per um (docs/validation/nozzle-mixing.md)
   // Noise-free: speeds exactly on the line with class b 0.7 m/s faster at equal size; the fit
   // recovers the shift and the slope to round-off (the diameters come back through a cube root of
   // the mass: relative round-off about 1e-16 on d, 1e-10 m/s on a 0.15 m/s-per-um slope)

@@ -78,7 +78,7 @@ TEST_SUITE("validation") {
     CHECK(r < 0.7);
   }
 
-  // Known remaining disagreement (docs/validation.md, "Kerf"): the top width is 2R of the Yanaida
+  // Known remaining disagreement (docs/validation/kerf.md): the top width is 2R of the Yanaida
   // radius at every pressure and abrasive flow (the parabolic profile puts no grain outside R),
   // whereas the study's grows by 17 % from 200 to 360 MPa. Asserted as what the model does, so
   // that a change that makes the width respond shows up here and the docs get updated.
