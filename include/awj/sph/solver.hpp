@@ -103,6 +103,7 @@ class Solver {
     if (!s_.gravity_m_s2.allFinite()) throw invalid_argument("Settings.gravity_m_s2", "non-finite", "finite");
     require_non_negative("Settings.alpha", s_.alpha);
     require_non_negative("Settings.kinematic_viscosity_m2_s", s_.kinematic_viscosity_m2_s);
+    require_positive("Settings.viscous_eta2_factor", s_.viscous_eta2_factor);
     require_in_range("Settings.xsph_epsilon", s_.xsph_epsilon, 0.0, 1.0);
     require_in_range("Settings.cfl", s_.cfl, 1e-3, 1.0);
     require_in_range("Settings.force_factor", s_.force_factor, 1e-3, 1.0);
