@@ -89,7 +89,7 @@ class PeriodicGrid {
           origin_[a] = box.lo_m[a];
           if (cell_size_m > 0.5 * box.length_m()[a])
             throw invalid_argument("periodic box length along axis " + std::to_string(a), box.length_m()[a],
-                                   ">= 2 x the neighbour cut-off " + std::to_string(cell_size_m) + " (minimum image)");
+                                   ">= 2 x the neighbour cut-off " + awj::detail::to_text(cell_size_m) + " (minimum image)");
           dims_[a] = std::max<long long>(1, static_cast<long long>(std::floor(box.length_m()[a] / cell)));
           cell_[a] = box.length_m()[a] / static_cast<real>(dims_[a]);
         } else {
@@ -134,7 +134,7 @@ class PeriodicGrid {
     const index_t n = static_cast<index_t>(x_.size());
     for (int a = 0; a < 3; ++a)
         if (radius_m > cell_[a] * (1 + 1e-12))
-          throw invalid_argument("neighbour radius radius_m", radius_m, "<= the cell size " + std::to_string(cell_[a]));
+          throw invalid_argument("neighbour radius radius_m", radius_m, "<= the cell size " + awj::detail::to_text(cell_[a]));
     out.offsets.resize(static_cast<std::size_t>(n) + 1);
     out.offsets[0] = 0;
     // Two passes (count, then fill), each parallel over grains: deterministic, no atomics.
