@@ -119,7 +119,7 @@ inline exit_steadiness exit_flow_steadiness(const std::vector<grain_exit>& exits
   if (!std::isfinite(end_time_s)) throw invalid_argument("exit steadiness end_time_s", end_time_s, "finite");
   for (const auto& x : exits)
     if (!(x.time_s <= end_time_s))
-      throw invalid_argument("exit steadiness end_time_s", end_time_s, ">= every exit's time (one exits at " + std::to_string(x.time_s) + " s)");
+      throw invalid_argument("exit steadiness end_time_s", end_time_s, ">= every exit's time (one exits at " + awj::detail::to_text(x.time_s) + " s)");
   exit_steadiness r;
   r.exits = exits.size();
   r.feed_rate_kg_s = feed_rate_kg_s;

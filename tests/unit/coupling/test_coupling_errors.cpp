@@ -1,0 +1,201 @@
+// Coupling bad input: every user-reachable validated parameter of the couplings (DEM-FEM contact,
+// the FEM surface index, drag states, the SPH-DEM drag and penalty, the SPH-FEM penalty, the
+// prescribed nozzle jet field, the nozzle tracker, the first-water marker and the exit and class
+// statistics), each given one bad value (all else valid). Each must raise awj::invalid_argument
+// whose message names the parameter, the value and the valid range.
+//
+// The table reaches all 47 validation sites of include/awj/coupling/. Some of them are also
+// checked, by parameter name only, next to the behaviour they guard in the other coupling tests.
+#include <doctest/doctest.h>
+
+#include <awj/coupling.hpp>
+#include <awj/dem.hpp>
+#include <awj/fem.hpp>
+#include <awj/geometry/nozzle.hpp>
+#include <awj/wear/finnie1960.hpp>
+#include <awj/wear/wear_map.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace awj;
+using namespace awj::coupling;
+
+namespace {
+constexpr real nan_ = std::numeric_limits<real>::quiet_NaN();
+constexpr real inf_ = std::numeric_limits<real>::infinity();
+const dem::elastic_material garnet{250e9, 0.27}, steel{210e9, 0.3};
+template <class T, class F, class Use>
+std::function<void()> with_bad(T start, F set, Use use) {
+  return [start, set, use] {
+    T v = start;
+    set(v);
+    use(v);
+  };
+}
+template <class F>
+std::function<void()> dem_fem(F set) {
+  return with_bad(dem_fem_contact_params{}, set,
+                  [](const dem_fem_contact_params& p) { (void)DemFemContact<>(dem::HertzMindlin(garnet, steel, 0.5, 0.3), p); });
+}
+template <class F>
+std::function<void()> drag(F set) {
+  return with_bad(drag_state{1000, 1e-3, 1, 2e-4}, set, [](const drag_state& s) { validate(s); });
+}
+template <class F>
+std::function<void()> sph_dem_drag(F set) {
+  return with_bad(sph_dem_drag_params{}, set, [](const sph_dem_drag_params& p) { (void)SphDemDrag<DropletImpaction>({}, p); });
+}
+template <class F>
+std::function<void()> sph_dem(F set) {
+  return with_bad(sph_dem_penalty_params{}, set, [](const sph_dem_penalty_params& p) { (void)SphDemPenalty(p); });
+}
+template <class F>
+std::function<void()> sph_fem(F set) {
+  return with_bad(sph_fem_penalty_params{}, set, [](const sph_fem_penalty_params& p) { (void)SphFemPenalty(p); });
+}
+// a valid jet field: orifice exit at 1 mm, tube from 5 mm to 80 mm
+nozzle_jet_params valid_jet() {
+  nozzle_jet_params p;
+  p.z_orifice_exit_m = 1e-3;
+  p.z_tube_start_m = 5e-3;
+  p.z_exit_m = 80e-3;
+  return p;
+}
+template <class F>
+std::function<void()> jet(F set) {
+  return with_bad(valid_jet(), set, [](const nozzle_jet_params& p) { (void)NozzleJetField(p); });
+}
+geometry::TriangleMesh triangle() {
+  geometry::TriangleMesh m;
+  m.vertices = {vec3(0, 0, 0), vec3(1e-3, 0, 0), vec3(0, 1e-3, 0)};
+  m.triangles = {{0, 1, 2}};
+  m.region = {0};
+  m.region_names = {"wall"};
+  return m;
+}
+template <class F>
+std::function<void()> tracker(F set) {
+  nozzle_tracker_params base;
+  base.z_top_m = -1, base.z_exit_m = 1, base.max_radius_m = 1;
+  return with_bad(base, set, [](const nozzle_tracker_params& p) {
+    wear::WearMap<wear::Finnie1960> map(triangle(), wear::Finnie1960(6e9));
+    auto dry = [](const vec3&) { return false; };
+    (void)NozzleTracker<decltype(map), decltype(dry)>(map, dry, p);
+  });
+}
+auto dry_water = [](const vec3&) { return false; };
+template <class F>
+std::function<void()> marker(F set) {
+  return with_bad(first_water_params{-1e-3, 100.0, 1e-3, 6e-6}, set,
+                  [](const first_water_params& p) { (void)FirstWaterMarker<decltype(dry_water)>(dry_water, p); });
+}
+grain_exit exit_at(real t_s) {
+  grain_exit e{};
+  e.time_s = t_s;
+  e.speed_m_s = e.axial_speed_m_s = 100;
+  e.mass_kg = 1e-8;
+  return e;
+}
+struct bad_input {
+  std::string parameter, value, range;
+  std::function<void()> act;
+};
+}  // namespace
+
+TEST_CASE("coupling: every validated parameter refuses a bad value with a message naming it and its value and range") {
+  const geometry::Nozzle nz = geometry::make_nozzle({});
+  const std::vector<double> x2{0.0, 76.2e-3}, v1{590.0};
+  const std::vector<grain_exit> exits{exit_at(2.5e-7), exit_at(8e-6)};
+  const std::vector<bad_input> table{
+      // DemFemContact (dem_fem_contact.hpp) and the FEM surface index (fem_surface.hpp)
+      {"dt_fraction", "0.9", "[1e-04, 0.5]", dem_fem([](dem_fem_contact_params& p) { p.dt_fraction = 0.9; })},
+      {"smooth_angle_deg", "-1", "[0, 90)", dem_fem([](dem_fem_contact_params& p) { p.smooth_angle_deg = -1; })},
+      {"element_region size", "2", "1 (one region per FEM element) or 0", [] {
+         using Elastic = fem::Solver<fem::LinearElastic, fem::LinearBulk, fem::FlanaganBelytschkoViscous>;
+         Elastic body(fem::box_mesh(vec3::Zero(), vec3(1e-3, 1e-3, 1e-3), {1, 1, 1}), fem::LinearElastic(210e9, 0.3),
+                      fem::LinearBulk::from_E_nu(7850, 210e9, 0.3), fem::FlanaganBelytschkoViscous(0.1), fem::NoDamage{}, {});
+         FemSurfaceIndex index;
+         index.refresh(body, std::vector<int>{0, 0});
+       }},
+      // drag states (drag.hpp)
+      {"fluid_density_kg_m3", "0", "finite and > 0", drag([](drag_state& s) { s.fluid_density_kg_m3 = 0; })},
+      {"fluid_viscosity_Pa_s", "-0.001", "finite and > 0", drag([](drag_state& s) { s.fluid_viscosity_Pa_s = -1e-3; })},
+      {"fluid_fraction", "1.5", "(0, 1]", drag([](drag_state& s) { s.fluid_fraction = 1.5; })},
+      {"grain_diameter_m", "nan", "finite and > 0", drag([](drag_state& s) { s.grain_diameter_m = nan_; })},
+      // SphDemDrag (sph_dem_drag.hpp)
+      {"water_viscosity_Pa_s", "0", "finite and > 0", sph_dem_drag([](sph_dem_drag_params& p) { p.water_viscosity_Pa_s = 0; })},
+      {"air_density_kg_m3", "-1.2", "finite and > 0", sph_dem_drag([](sph_dem_drag_params& p) { p.air_density_kg_m3 = -1.2; })},
+      {"air_viscosity_Pa_s", "inf", "finite and > 0", sph_dem_drag([](sph_dem_drag_params& p) { p.air_viscosity_Pa_s = inf_; })},
+      // SphDemPenalty (sph_dem_penalty.hpp)
+      {"stiffness_factor", "2000", "[0.001, 1000]", sph_dem([](sph_dem_penalty_params& p) { p.stiffness_factor = 2000; })},
+      {"gap_factor", "0.01", "[0.05, 2]", sph_dem([](sph_dem_penalty_params& p) { p.gap_factor = 0.01; })},
+      {"damping_ratio", "-0.1", "[0, 1]", sph_dem([](sph_dem_penalty_params& p) { p.damping_ratio = -0.1; })},
+      {"dt_fraction", "0.6", "[0.001, 0.5]", sph_dem([](sph_dem_penalty_params& p) { p.dt_fraction = 0.6; })},
+      // SphFemPenalty (sph_fem_penalty.hpp)
+      {"stiffness_factor", "0", "[0.001, 1000]", sph_fem([](sph_fem_penalty_params& p) { p.stiffness_factor = 0; })},
+      {"gap_factor", "3", "[0.05, 2]", sph_fem([](sph_fem_penalty_params& p) { p.gap_factor = 3; })},
+      {"damping_ratio", "1.1", "[0, 1]", sph_fem([](sph_fem_penalty_params& p) { p.damping_ratio = 1.1; })},
+      {"dt_fraction", "0", "[0.001, 0.5]", sph_fem([](sph_fem_penalty_params& p) { p.dt_fraction = 0; })},
+      {"smooth_angle_deg", "95", "[0, 90)", sph_fem([](sph_fem_penalty_params& p) { p.smooth_angle_deg = 95; })},
+      // NozzleJetField and its parameters (prescribed_flow.hpp)
+      {"z_orifice_exit_m", "nan", "finite", jet([](nozzle_jet_params& p) { p.z_orifice_exit_m = nan_; })},
+      {"z_tube_start_m", "0", "> z_orifice_exit_m = 0.001", jet([](nozzle_jet_params& p) { p.z_tube_start_m = 0; })},
+      {"z_exit_m", "0.005", "> z_tube_start_m = 0.005", jet([](nozzle_jet_params& p) { p.z_exit_m = 5e-3; })},
+      {"orifice_radius_m", "0", "finite and > 0", jet([](nozzle_jet_params& p) { p.orifice_radius_m = 0; })},
+      {"tube_radius_m", "-0.00051", "finite and > 0", jet([](nozzle_jet_params& p) { p.tube_radius_m = -0.51e-3; })},
+      {"jet_speed_m_s", "0", "finite and > 0", jet([](nozzle_jet_params& p) { p.jet_speed_m_s = 0; })},
+      {"spreading_half_angle_rad", "0.6", "[0, 0.5]", jet([](nozzle_jet_params& p) { p.spreading_half_angle_rad = 0.6; })},
+      {"water_density_kg_m3", "-998.2", "finite and > 0", jet([](nozzle_jet_params& p) { p.water_density_kg_m3 = -998.2; })},
+      {"water_viscosity_Pa_s", "0", "finite and > 0", jet([](nozzle_jet_params& p) { p.water_viscosity_Pa_s = 0; })},
+      {"air_density_kg_m3", "0", "finite and > 0", jet([](nozzle_jet_params& p) { p.air_density_kg_m3 = 0; })},
+      {"air_viscosity_Pa_s", "-1.8e-05", "finite and > 0", jet([](nozzle_jet_params& p) { p.air_viscosity_Pa_s = -1.8e-5; })},
+      {"water_mass_flow_kg_s", "-1", "finite and >= 0", jet([](nozzle_jet_params& p) { p.water_mass_flow_kg_s = -1; })},
+      {"tube_speed_profile speed", "0", "finite and > 0",
+       jet([](nozzle_jet_params& p) { p.tube_speed_profile = {{5e-3, 590.0}, {80e-3, 0.0}}; })},
+      {"tube_speed_profile z", "0.005", "strictly increasing",
+       jet([](nozzle_jet_params& p) { p.tube_speed_profile = {{5e-3, 590.0}, {5e-3, 555.0}}; })},
+      {"water_speed_m_s size", "1", "the size of x_m, 2", [&] { (void)nozzle_jet_params_for(nz, 600, x2, v1); }},
+      // NozzleTracker (nozzle_tracking.hpp)
+      {"z_exit_m - z_top_m", "-2", "finite and > 0", tracker([](nozzle_tracker_params& p) { p.z_exit_m = -1, p.z_top_m = 1; })},
+      {"axial_bin_m", "0", "finite and > 0", tracker([](nozzle_tracker_params& p) { p.axial_bin_m = 0; })},
+      {"max_radius_m", "-1", "finite and > 0", tracker([](nozzle_tracker_params& p) { p.max_radius_m = -1; })},
+      {"sample_every", "0", ">= 1", tracker([](nozzle_tracker_params& p) { p.sample_every = 0; })},
+      {"same_impact_s", "-3e-07", "finite and >= 0", tracker([](nozzle_tracker_params& p) { p.same_impact_s = -0.3e-6; })},
+      {"same_impact_m", "nan", "finite and >= 0", tracker([](nozzle_tracker_params& p) { p.same_impact_m = nan_; })},
+      // FirstWaterMarker (nozzle_tracking.hpp)
+      {"water_speed_m_s", "0", "finite and > 0", marker([](first_water_params& p) { p.water_speed_m_s = 0; })},
+      {"response_time_s", "-6e-06", "[0, 1]", marker([](first_water_params& p) { p.response_time_s = -6e-6; })},
+      {"stage tag", "0", "[1, 255] (0 means no water yet)", [] {
+         FirstWaterMarker<decltype(dry_water)> mark(dry_water, {-1e-3, 100.0, 1e-3, 6e-6});
+         mark.begin_stage(0, 0, false);
+       }},
+      // the exit and class statistics (nozzle_tracking.hpp)
+      {"exit steadiness feed_rate_kg_s", "0", "finite and > 0", [&] { (void)exit_flow_steadiness(exits, 0, 1e-5); }},
+      {"exit steadiness end_time_s", "inf", "finite", [&] { (void)exit_flow_steadiness(exits, 1e-3, inf_); }},
+      {"exit steadiness end_time_s", "5e-06", ">= every exit's time (one exits at 8e-06 s)", [&] { (void)exit_flow_steadiness(exits, 1e-3, 5e-6); }},
+      {"class comparison density_kg_m3", "-4100", "finite and > 0", [&] { (void)compare_classes_at_equal_size(exits, -4100); }},
+  };
+  for (const auto& row : table) {
+    CAPTURE(row.parameter);
+    CAPTURE(row.value);
+    bool thrown = false;
+    try {
+      row.act();
+    } catch (const awj::invalid_argument& e) {
+      thrown = true;
+      const doctest::String what(e.what());
+      CHECK(what == doctest::Contains(("invalid " + row.parameter + " = ").c_str()));
+      CHECK(what == doctest::Contains(("= " + row.value + ";").c_str()));
+      CHECK(what == doctest::Contains(("valid range: " + row.range).c_str()));
+      CHECK(e.parameter() == row.parameter);
+      CHECK(e.value() == row.value);
+      CHECK(e.valid_range() == row.range);
+    }
+    CHECK_MESSAGE(thrown, "no awj::invalid_argument for " << row.parameter << " = " << row.value);
+  }
+  MESSAGE(table.size() << " bad inputs checked");
+}
