@@ -58,37 +58,48 @@ struct sph_dem_penalty_params {
   real dt_fraction = 0.1;       ///< stable_dt = dt_fraction * contact period of the lightest particle
 };
 
+namespace detail {
+/// The penalty spring of a water particle against a body (SphDemPenalty, SphFemPenalty): the
+/// parameters' ranges, the stiffness k = f_k rho0 c0^2 dx, the contact radius s = gap dx and the
+/// step bound, dt_fraction of the oscillation period of the lightest fluid particle on k.
+template <class P>
+void validate_water_penalty(const P& p) {
+  require_in_range("stiffness_factor", p.stiffness_factor, 1e-3, 1e3);
+  require_in_range("gap_factor", p.gap_factor, 0.05, 2.0);
+  require_in_range("damping_ratio", p.damping_ratio, 0.0, 1.0);
+  require_in_range("dt_fraction", p.dt_fraction, 1e-3, 0.5);
+}
+template <class P, class SPH>
+real water_penalty_stiffness_N_m(const P& p, const SPH& sph) {
+  const real c0 = sph.eos().reference_sound_speed(), rho0 = sph.eos().reference_density();
+  return p.stiffness_factor * rho0 * c0 * c0 * sph.settings().dx_m;
+}
+template <class P, class SPH>
+real water_penalty_stable_dt(const P& p, const SPH& sph) {
+  const auto m = sph.masses();
+  const auto kd = sph.kinds();
+  real mmin = std::numeric_limits<real>::infinity();
+  for (std::size_t j = 0; j < m.size(); ++j)
+    if (kd[j] == static_cast<std::uint8_t>(sph::kind::fluid)) mmin = std::min(mmin, m[j]);
+  if (!std::isfinite(mmin)) return std::numeric_limits<real>::infinity();
+  return p.dt_fraction * 2 * units::pi * std::sqrt(mmin / water_penalty_stiffness_N_m(p, sph));
+}
+}  // namespace detail
+
 class SphDemPenalty {
  public:
-  explicit SphDemPenalty(sph_dem_penalty_params p = {}) : p_(p) {
-    require_in_range("stiffness_factor", p_.stiffness_factor, 1e-3, 1e3);
-    require_in_range("gap_factor", p_.gap_factor, 0.05, 2.0);
-    require_in_range("damping_ratio", p_.damping_ratio, 0.0, 1.0);
-    require_in_range("dt_fraction", p_.dt_fraction, 1e-3, 0.5);
-  }
+  explicit SphDemPenalty(sph_dem_penalty_params p = {}) : p_(p) { detail::validate_water_penalty(p_); }
 
   /// Penalty stiffness k [N/m] and contact radius s [m] for a given SPH solver.
   template <class SPH>
-  real stiffness_N_m(const SPH& sph) const {
-    const real c0 = sph.eos().reference_sound_speed(), rho0 = sph.eos().reference_density();
-    return p_.stiffness_factor * rho0 * c0 * c0 * sph.settings().dx_m;
-  }
+  real stiffness_N_m(const SPH& sph) const { return detail::water_penalty_stiffness_N_m(p_, sph); }
   template <class SPH>
   real contact_radius_m(const SPH& sph) const { return p_.gap_factor * sph.settings().dx_m; }
 
   /// The contact's bound on the step: dt_fraction of the oscillation period of the lightest water
   /// particle on the penalty spring.
   template <class Sim>
-  real stable_dt(Sim& sim) const {
-    const auto& sph = sim.sph();
-    const auto m = sph.masses();
-    const auto kd = sph.kinds();
-    real mmin = std::numeric_limits<real>::infinity();
-    for (std::size_t j = 0; j < m.size(); ++j)
-      if (kd[j] == fluid) mmin = std::min(mmin, m[j]);
-    if (!std::isfinite(mmin)) return std::numeric_limits<real>::infinity();
-    return p_.dt_fraction * 2 * units::pi * std::sqrt(mmin / stiffness_N_m(sph));
-  }
+  real stable_dt(Sim& sim) const { return detail::water_penalty_stable_dt(p_, sim.sph()); }
 
   template <class Sim>
   void before_step(Sim& sim, real /*dt*/) {

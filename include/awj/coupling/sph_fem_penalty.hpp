@@ -41,6 +41,7 @@
 #include "../io/checkpoint.hpp"
 #include "../sph/boundary.hpp"
 #include "fem_surface.hpp"
+#include "sph_dem_penalty.hpp"
 
 namespace awj::coupling {
 
@@ -55,33 +56,18 @@ struct sph_fem_penalty_params {
 class SphFemPenalty {
  public:
   explicit SphFemPenalty(sph_fem_penalty_params p = {}) : p_(p) {
-    require_in_range("stiffness_factor", p_.stiffness_factor, 1e-3, 1e3);
-    require_in_range("gap_factor", p_.gap_factor, 0.05, 2.0);
-    require_in_range("damping_ratio", p_.damping_ratio, 0.0, 1.0);
-    require_in_range("dt_fraction", p_.dt_fraction, 1e-3, 0.5);
+    detail::validate_water_penalty(p_);
     if (!(p_.smooth_angle_deg >= 0 && p_.smooth_angle_deg < 90)) throw invalid_argument("smooth_angle_deg", p_.smooth_angle_deg, "[0, 90)");
     cos_smooth_ = p_.smooth_angle_deg > 0 ? std::cos(p_.smooth_angle_deg * units::pi / 180) : 2;
   }
 
   template <class SPH>
-  real stiffness_N_m(const SPH& sph) const {
-    const real c0 = sph.eos().reference_sound_speed(), rho0 = sph.eos().reference_density();
-    return p_.stiffness_factor * rho0 * c0 * c0 * sph.settings().dx_m;
-  }
+  real stiffness_N_m(const SPH& sph) const { return detail::water_penalty_stiffness_N_m(p_, sph); }
   template <class SPH>
   real contact_radius_m(const SPH& sph) const { return p_.gap_factor * sph.settings().dx_m; }
 
   template <class Sim>
-  real stable_dt(Sim& sim) const {
-    const auto& sph = sim.sph();
-    const auto m = sph.masses();
-    const auto kd = sph.kinds();
-    real mmin = std::numeric_limits<real>::infinity();
-    for (std::size_t j = 0; j < m.size(); ++j)
-      if (kd[j] == fluid) mmin = std::min(mmin, m[j]);
-    if (!std::isfinite(mmin)) return std::numeric_limits<real>::infinity();
-    return p_.dt_fraction * 2 * units::pi * std::sqrt(mmin / stiffness_N_m(sph));
-  }
+  real stable_dt(Sim& sim) const { return detail::water_penalty_stable_dt(p_, sim.sph()); }
 
   template <class Sim>
   void before_step(Sim& sim, real dt) {

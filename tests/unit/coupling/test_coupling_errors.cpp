@@ -8,6 +8,8 @@
 // checked, by parameter name only, next to the behaviour they guard in the other coupling tests.
 #include <doctest/doctest.h>
 
+#include "../bad_input.hpp"
+
 #include <awj/coupling.hpp>
 #include <awj/dem.hpp>
 #include <awj/fem.hpp>
@@ -28,14 +30,7 @@ namespace {
 constexpr real nan_ = std::numeric_limits<real>::quiet_NaN();
 constexpr real inf_ = std::numeric_limits<real>::infinity();
 const dem::elastic_material garnet{250e9, 0.27}, steel{210e9, 0.3};
-template <class T, class F, class Use>
-std::function<void()> with_bad(T start, F set, Use use) {
-  return [start, set, use] {
-    T v = start;
-    set(v);
-    use(v);
-  };
-}
+using awj::test::with_bad;
 template <class F>
 std::function<void()> dem_fem(F set) {
   return with_bad(dem_fem_contact_params{}, set,
@@ -100,10 +95,7 @@ grain_exit exit_at(real t_s) {
   e.mass_kg = 1e-8;
   return e;
 }
-struct bad_input {
-  std::string parameter, value, range;
-  std::function<void()> act;
-};
+using awj::test::bad_input;
 }  // namespace
 
 TEST_CASE("coupling: every validated parameter refuses a bad value with a message naming it and its value and range") {
@@ -179,23 +171,5 @@ TEST_CASE("coupling: every validated parameter refuses a bad value with a messag
       {"exit steadiness end_time_s", "5e-06", ">= every exit's time (one exits at 8e-06 s)", [&] { (void)exit_flow_steadiness(exits, 1e-3, 5e-6); }},
       {"class comparison density_kg_m3", "-4100", "finite and > 0", [&] { (void)compare_classes_at_equal_size(exits, -4100); }},
   };
-  for (const auto& row : table) {
-    CAPTURE(row.parameter);
-    CAPTURE(row.value);
-    bool thrown = false;
-    try {
-      row.act();
-    } catch (const awj::invalid_argument& e) {
-      thrown = true;
-      const doctest::String what(e.what());
-      CHECK(what == doctest::Contains(("invalid " + row.parameter + " = ").c_str()));
-      CHECK(what == doctest::Contains(("= " + row.value + ";").c_str()));
-      CHECK(what == doctest::Contains(("valid range: " + row.range).c_str()));
-      CHECK(e.parameter() == row.parameter);
-      CHECK(e.value() == row.value);
-      CHECK(e.valid_range() == row.range);
-    }
-    CHECK_MESSAGE(thrown, "no awj::invalid_argument for " << row.parameter << " = " << row.value);
-  }
-  MESSAGE(table.size() << " bad inputs checked");
+  awj::test::check_bad_inputs(table);
 }

@@ -10,6 +10,8 @@
 // list entries, beyond what a unit test can allocate.
 #include <doctest/doctest.h>
 
+#include "../bad_input.hpp"
+
 #include <awj/dem.hpp>
 #include <awj/neighbour/brute_force.hpp>
 #include <cmath>
@@ -75,10 +77,7 @@ std::function<void()> sizes(F set) {
 std::function<void()> sieve(std::vector<real> d, std::vector<real> f) {
   return [d, f] { size_distribution::sieve(d, f).validate(); };
 }
-struct bad_input {
-  std::string parameter, value, range;
-  std::function<void()> act;
-};
+using awj::test::bad_input;
 }  // namespace
 
 TEST_CASE("dem: every validated parameter refuses a bad value with a message naming it and its value and range") {
@@ -225,23 +224,5 @@ TEST_CASE("dem: every validated parameter refuses a bad value with a message nam
          brute.build(two, 1e-3, {vec3::Zero(), vec3::Ones(), {true, false, false}});
        }},
   };
-  for (const auto& row : table) {
-    CAPTURE(row.parameter);
-    CAPTURE(row.value);
-    bool thrown = false;
-    try {
-      row.act();
-    } catch (const awj::invalid_argument& e) {
-      thrown = true;
-      const doctest::String what(e.what());
-      CHECK(what == doctest::Contains(("invalid " + row.parameter + " = ").c_str()));
-      CHECK(what == doctest::Contains(("= " + row.value + ";").c_str()));
-      CHECK(what == doctest::Contains(("valid range: " + row.range).c_str()));
-      CHECK(e.parameter() == row.parameter);
-      CHECK(e.value() == row.value);
-      CHECK(e.valid_range() == row.range);
-    }
-    CHECK_MESSAGE(thrown, "no awj::invalid_argument for " << row.parameter << " = " << row.value);
-  }
-  MESSAGE(table.size() << " bad inputs checked");
+  awj::test::check_bad_inputs(table);
 }

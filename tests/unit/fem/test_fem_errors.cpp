@@ -4,6 +4,8 @@
 // awj::invalid_argument whose message names the parameter, the value and the valid range.
 #include <doctest/doctest.h>
 
+#include "../bad_input.hpp"
+
 #include <awj/fem.hpp>
 #include <awj/fem/plate_stream.hpp>
 #include <awj/fem/taylor_bar.hpp>
@@ -22,16 +24,7 @@ Elastic solver_with(solver_options o) {
   return Elastic(cube(), LinearElastic(E, nu), LinearBulk::from_E_nu(rho0, E, nu), FlanaganBelytschkoViscous(0.1), NoDamage{}, o);
 }
 Elastic solver() { return solver_with({}); }
-// The action of one table row: a valid starting value, one field set to a bad value by `set`,
-// then handed to what validates it (`use`).
-template <class T, class F, class Use>
-std::function<void()> with_bad(T start, F set, Use use) {
-  return [start, set, use] {
-    T v = start;
-    set(v);
-    use(v);
-  };
-}
+using awj::test::with_bad;
 template <class F>
 std::function<void()> options(F set) {
   return with_bad(solver_options{}, set, [](const solver_options& o) { (void)solver_with(o); });
@@ -52,10 +45,7 @@ template <class F>
 std::function<void()> plate(F set) {
   return with_bad(plate_stream_case{}, set, [](const plate_stream_case& c) { (void)run_plate_stream(c); });
 }
-struct bad_input {
-  std::string parameter, value, range;
-  std::function<void()> act;
-};
+using awj::test::bad_input;
 }  // namespace
 
 TEST_CASE("fem: every validated parameter rejects a bad value with a message naming it, the value and the valid range") {
@@ -177,23 +167,5 @@ TEST_CASE("fem: every validated parameter rejects a bad value with a message nam
       {"hourglass_energy_limit", "-1", "finite and > 0", plate([](plate_stream_case& c) { c.hourglass_limit = -1; })},
       {"hourglass_kinetic_limit", "0", "finite and > 0", plate([](plate_stream_case& c) { c.hourglass_kinetic_limit = 0; })},
   };
-  for (const auto& row : table) {
-    CAPTURE(row.parameter);
-    CAPTURE(row.value);
-    bool thrown = false;
-    try {
-      row.act();
-    } catch (const awj::invalid_argument& e) {
-      thrown = true;
-      const doctest::String what(e.what());
-      CHECK(what == doctest::Contains(("invalid " + row.parameter + " = ").c_str()));
-      CHECK(what == doctest::Contains(("= " + row.value + ";").c_str()));
-      CHECK(what == doctest::Contains(("valid range: " + row.range).c_str()));
-      CHECK(e.parameter() == row.parameter);
-      CHECK(e.value() == row.value);
-      CHECK(e.valid_range() == row.range);
-    }
-    CHECK_MESSAGE(thrown, "no awj::invalid_argument for " << row.parameter << " = " << row.value);
-  }
-  MESSAGE(table.size() << " bad inputs checked");
+  awj::test::check_bad_inputs(table);
 }

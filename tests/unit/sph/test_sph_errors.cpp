@@ -10,6 +10,8 @@
 // within dx/sqrt(2) <= radius of it (even count, radius >= dx).
 #include <doctest/doctest.h>
 
+#include "../bad_input.hpp"
+
 #include <array>
 #include <awj/sph.hpp>
 #include <cmath>
@@ -56,10 +58,7 @@ std::function<void()> inlet(F set) {
     solver().add_inlet(in);
   };
 }
-struct bad_input {
-  std::string parameter, value, range;
-  std::function<void()> act;
-};
+using awj::test::bad_input;
 }  // namespace
 
 TEST_CASE("sph: every validated parameter refuses a bad value with a message naming it and its value and range") {
@@ -151,23 +150,5 @@ TEST_CASE("sph: every validated parameter refuses a bad value with a message nam
   };
   // the refused step is measured against the limit it states: cfl h / c0 for water at rest
   CHECK(lim == doctest::Approx(0.2 * h / 10).epsilon(1e-12));
-  for (const auto& row : table) {
-    CAPTURE(row.parameter);
-    CAPTURE(row.value);
-    bool thrown = false;
-    try {
-      row.act();
-    } catch (const awj::invalid_argument& e) {
-      thrown = true;
-      const doctest::String what(e.what());
-      CHECK(what == doctest::Contains(("invalid " + row.parameter + " = ").c_str()));
-      CHECK(what == doctest::Contains(("= " + row.value + ";").c_str()));
-      CHECK(what == doctest::Contains(("valid range: " + row.range).c_str()));
-      CHECK(e.parameter() == row.parameter);
-      CHECK(e.value() == row.value);
-      CHECK(e.valid_range() == row.range);
-    }
-    CHECK_MESSAGE(thrown, "no awj::invalid_argument for " << row.parameter << " = " << row.value);
-  }
-  MESSAGE(table.size() << " bad inputs checked");
+  awj::test::check_bad_inputs(table);
 }
