@@ -175,6 +175,9 @@ if(AWJ_BUILD_LINK_TEST)
   file(GLOB_RECURSE _awj_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/*.hpp)
   # the MPI headers need <mpi.h>: their own link test below, when MPI is there
   list(FILTER _awj_headers EXCLUDE REGEX "^awj/mpi/")
+  # the reference-study cases (awj/cases/) instantiate whole solvers in inline functions, about a
+  # minute of compile per unit; the examples that run them compile each of them
+  list(FILTER _awj_headers EXCLUDE REGEX "^awj/cases/")
   set(_inc "")
   foreach(_h ${_awj_headers})
     string(APPEND _inc "#include <${_h}>\n")

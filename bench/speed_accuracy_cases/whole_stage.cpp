@@ -1,6 +1,6 @@
 // bench/speed_accuracy_cases/whole_stage.cpp: the whole stage's rungs on the --quick block
-// (3 x 3 x 1 mm of 100 um elements, 20 us), run through examples/whole_stage/scene.hpp (the
-// example's own scene: one code path).
+// (3 x 3 x 1 mm of 100 um elements, 20 us), run through awj/cases/whole_stage.hpp (the
+// case examples/whole_stage runs: one code path).
 //   whole_stage_force: the steady force of grains and water on the block against the momentum
 //   flux they bring through the tube exit (water 2.151 kg/min at 557 m/s, grains 0.18 kg/min at
 //   523 m/s). A jet turned along the plate pushes with its momentum flux; the replayed rung
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "../../examples/whole_stage/scene.hpp"
+#include <awj/cases/whole_stage.hpp>
 #include "cases.hpp"
 
 namespace sa {
@@ -26,15 +26,15 @@ void whole_stage_rows(awj::io::csv_table& t, bool quick, const std::string& scra
   std::vector<run> runs{{"replayed", "grains only", 0}, {"grains-and-water", "dx = R/3", 3}, {"grains-and-water", "dx = R/4", 4}};
   if (!quick) runs.push_back({"grains-and-water", "dx = R/5", 5});
   for (const auto& r : runs) {
-    ::whole_stage_case c;
+    awj::cases::whole_stage_case c;
     c.fidelity = r.fidelity;
     c.quick = true;
     c.end_us = 20;
     c.width_mm = 3, c.thickness_mm = 1, c.core_element_um = 100, c.n_outer = 2, c.nz = 4;
     c.frames = 0, c.quiet = true, c.plots = false;
     c.out = scratch + "/whole_stage_" + std::to_string(static_cast<int>(r.per_radius));
-    if (r.per_radius > 0) c.water_dx_um = 1e6 * whole_stage_detail::water_dx_m(c, r.per_radius);
-    const double wall = median_wall_s(1, [&] { run_whole_stage(c); });
+    if (r.per_radius > 0) c.water_dx_um = 1e6 * awj::cases::whole_stage_detail::water_dx_m(c, r.per_radius);
+    const double wall = median_wall_s(1, [&] { awj::cases::run_whole_stage(c); });
     const auto j = awj::io::read_json(c.out + "/summary.json");
     const double force = summary_number(j, "force_N", true), qa = summary_number(j, "abrasive_momentum_flux_N", false);
     // the replayed rung writes no water flux: the water it leaves out is the same inflow

@@ -14,19 +14,19 @@
 // examples/whole_stage/exits.csv, is that of a one-way nozzle_mixing run with
 // --contact-law hertz (docs/coupling.md, The whole stage).
 #include <awj/awj.hpp>
+#include <awj/cases/whole_stage.hpp>
 #include <awj/io/cli.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
 
-#include "scene.hpp"
 
 int main(int argc, char** argv) try {
   using namespace awj;
   io::cli args(argc, argv,
                "whole_stage: the nozzle's recorded exit grains, alone or with the water jet, on the study's deforming, eroding C45 workpiece (DEM-FEM, SPH-FEM)");
-  whole_stage_case c;
+  cases::whole_stage_case c;
   c.fidelity = args.text("--fidelity", "replayed",
                          "model rung: the recorded grains alone (replayed), or with the water jet (grains-and-water: SPH water at the real sound speed "
                          "on the block through coupling::SphFemPenalty)",
@@ -67,9 +67,9 @@ int main(int argc, char** argv) try {
     c.n_outer = std::min<long long>(c.n_outer, 2);
     c.nz = std::min<long long>(c.nz, 4);
     c.frames = std::min<long long>(c.frames, 2);
-    if (c.water_dx_um == 0) c.water_dx_um = 1e6 * whole_stage_detail::water_dx_m(c, 3);
+    if (c.water_dx_um == 0) c.water_dx_um = 1e6 * cases::whole_stage_detail::water_dx_m(c, 3);
   }
-  const auto summary = run_whole_stage(c);
+  const auto summary = cases::run_whole_stage(c);
   std::printf("%s\n", summary.c_str());
   return 0;
 } catch (const std::exception& e) {
