@@ -484,13 +484,19 @@ std::string run_scene(const whole_stage_case& c, prepared pr, W water) {
   save_series();
   s.save(out / "summary.json");
   if (c.plots) io::run_plot_script("scripts/plot_whole_stage.py", out.string());
+  // the replayed rung has no water: its line leaves the water's figures out
+  char water_part[96] = "", water_flux_part[64] = "";
+  if (wet) {
+    std::snprintf(water_part, sizeof water_part, ", of it water %.3g N", w_mean);
+    std::snprintf(water_flux_part, sizeof water_flux_part, " + %.3g N water", water_flux);
+  }
   char line[512];
   std::snprintf(line, sizeof line,
-                "whole_stage (%s): %lld grains on %lld elements, %lld impacts; force %.3g N mean (%.3g-%.3g) over %.1f us, of it water %.3g N; "
-                "momentum flux %.3g N grains + %.3g N water; peak von Mises %.0f MPa; eroded %.3g um3",
+                "whole_stage (%s): %lld grains on %lld elements, %lld impacts; force %.3g N mean (%.3g-%.3g) over %.1f us%s; "
+                "momentum flux %.3g N grains%s; peak von Mises %.0f MPa; eroded %.3g um3",
                 c.fidelity.c_str(), static_cast<long long>(src.injected_count()), static_cast<long long>(elements),
-                static_cast<long long>(mon.impact_speeds_m_s().size()), f_mean, fmin, fmax, units::to_us(steady_len), w_mean, flux_in, water_flux,
-                1e-6 * mon.peak_von_mises_Pa(), 1e18 * f.eroded().volume_m3);
+                static_cast<long long>(mon.impact_speeds_m_s().size()), f_mean, fmin, fmax, units::to_us(steady_len), water_part, flux_in,
+                water_flux_part, 1e-6 * mon.peak_von_mises_Pa(), 1e18 * f.eroded().volume_m3);
   return std::string(line) + " -> " + (out / "summary.json").string();
 }
 
