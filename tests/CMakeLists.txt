@@ -233,6 +233,8 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
                  "DEM across ranks gives the serial run bit for bit and restarts on another rank count" awj_zoltan)
     awj_mpi_test(test_mpi_fem mpi/fem.cpp
                  "FEM across ranks gives the serial run bit for bit with erosion across the cuts and restarts on another rank count" awj_zoltan)
+    awj_mpi_test(test_mpi_dem_fem mpi/dem_fem.cpp
+                 "DEM-FEM contact across ranks gives the serial run bit for bit and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()

@@ -146,12 +146,18 @@ class DemFemContact {
 
   template <class Sim>
   void before_step(Sim& sim, real dt) {
-    auto& dem = sim.dem();
-    auto& fem = sim.fem();
-    const real h = 0.5 * (dt_prev_ + dt);
+    evaluate_step(sim.dem(), sim.fem(), dt, sim.time_s(), sim.steps());
+  }
+  /// The contact of the step of dt_s that starts at time_s (the step count `step`), outside a
+  /// Simulation: before_step's work on a DEM solver and an FEM body (or a view of one's surface,
+  /// as awj::mpi::DemFemContactDecomposition passes). active: per grain of the DEM's store, 0 for
+  /// a grain to skip (a ghost copy of another rank's grain); nullptr: every grain.
+  template <class DEM, class FEM>
+  void evaluate_step(DEM& dem, FEM& fem, real dt_s, real time_s, std::int64_t step, const char* active = nullptr) {
+    const real h = 0.5 * (dt_prev_ + dt_s);
     const real dt_last = dt_prev_;
-    dt_prev_ = dt;
-    evaluate(dem, fem, h, dt, dt_last, sim.time_s(), sim.steps());
+    dt_prev_ = dt_s;
+    evaluate(dem, fem, h, dt_s, dt_last, time_s, step, active);
   }
 
   // ---------------------------------------------------------------- results
@@ -169,6 +175,15 @@ class DemFemContact {
   /// The deepest overlap of the last evaluation over the grain's radius.
   real max_overlap_ratio() const noexcept { return max_overlap_; }
   const std::vector<contact_entry>& contact_entries() const noexcept { return entries_; }
+  /// The grains in contact at the last evaluation with their loads, in id order.
+  const std::vector<grain_load>& touching() const noexcept { return touching_; }
+  /// Replaces the contact memory (histories by grain and feature, the grains in contact): the
+  /// share of the grains a rank owns after they changed ranks (awj::mpi). touching is sorted here.
+  void set_contact_memory(std::vector<contact_entry> entries, std::vector<grain_load> touching) {
+    std::sort(touching.begin(), touching.end(), [](const grain_load& a, const grain_load& b) { return a.grain < b.grain; });
+    entries_ = std::move(entries);
+    touching_ = std::move(touching);
+  }
 
   // ---------------------------------------------------------------- checkpoint
   // The state: contact histories (by grain id and feature), the grains in contact, the impacts not
@@ -201,7 +216,7 @@ class DemFemContact {
   }
 
   template <class DEM, class FEM>
-  void evaluate(DEM& dem, FEM& fem, real h, real dt, real dt_last, real time_s, std::int64_t step) {
+  void evaluate(DEM& dem, FEM& fem, real h, real dt, real dt_last, real time_s, std::int64_t step, const char* active = nullptr) {
     surf_.refresh(fem, p_.element_region);
     auto& g = dem.grains();
     const auto xg = g.template span<awj::field::position<3>>();
@@ -231,6 +246,7 @@ class DemFemContact {
     });
     real energy_in_contact = 0;
     for (std::size_t i = 0; i < xg.size(); ++i) {
+      if (active && !active[i]) continue;
       const vec3 p = xg[i];
       const real R = rg[i];
       if (!surf_.near(p, R)) continue;
@@ -238,6 +254,8 @@ class DemFemContact {
       if (accepted_.empty()) continue;
       energy_in_contact += 0.5 * mg[i] * vg[i].squaredNorm() + 0.5 * Ig[i] * wg[i].squaredNorm();
       const id_t id = ids[i];
+      // a receiver of the reactions that sums them across ranks is told whose they are
+      if constexpr (requires { fem.begin_grain(id); }) fem.begin_grain(id);
       const auto old = std::lower_bound(old_touching_.begin(), old_touching_.end(), id, [](const grain_load& l, id_t v) { return l.grain < v; });
       const bool was_touching = old != old_touching_.end() && old->grain == id;
       const vec3 v_before = vg[i], w_before = wg[i];

@@ -56,6 +56,7 @@
 #include <limits>
 #include <sstream>
 #include <memory>
+#include <span>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -196,6 +197,17 @@ class FemDecomposition {
       owned_element_.push_back(part[static_cast<std::size_t>(e)] == rank_ ? 1 : 0);
     }
     for (index_t i : nodes_) owned_node_.push_back(node_owner[static_cast<std::size_t>(i)] == rank_ ? 1 : 0);
+    // per local node: every rank holding it (owning an element at it, or in its halo), ascending
+    holder_start_.assign(1, 0);
+    for (index_t i : nodes_) {
+      std::vector<int> h = node_ranks[static_cast<std::size_t>(i)];
+      for (int q = 0; q < size_; ++q)
+        if (std::binary_search(halo[static_cast<std::size_t>(q)].begin(), halo[static_cast<std::size_t>(q)].end(), i)) h.push_back(q);
+      std::sort(h.begin(), h.end());
+      h.erase(std::unique(h.begin(), h.end()), h.end());
+      holders_.insert(holders_.end(), h.begin(), h.end());
+      holder_start_.push_back(holders_.size());
+    }
     // the exchange lists: to q the halo nodes of q this rank owns; from p the own halo nodes p owns
     for (int q = 0; q < size_; ++q) {
       if (q == rank_) continue;
@@ -233,6 +245,19 @@ class FemDecomposition {
   bool owns_element(index_t e) const { return owned_element_.at(static_cast<std::size_t>(e)) != 0; }
   /// The rank owns local node i (it owns the node's lowest-id element).
   bool owns_node(index_t i) const { return owned_node_.at(static_cast<std::size_t>(i)) != 0; }
+  /// The ranks holding local node i (this one included), ascending: every copy of a shared node
+  /// is stepped alike, so a force on the node (a coupling's) is added on each of them.
+  std::span<const int> node_holders(index_t i) const {
+    const std::size_t k = static_cast<std::size_t>(i);
+    return std::span<const int>(holders_.data() + holder_start_.at(k), holder_start_.at(k + 1) - holder_start_[k]);
+  }
+  /// The local index of global node g on this rank, -1 when the rank does not hold it.
+  index_t local_node(index_t g) const {
+    const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), g);
+    return it != nodes_.end() && *it == g ? static_cast<index_t>(it - nodes_.begin()) : -1;
+  }
+  index_t global_node_count() const { return static_cast<index_t>(global_nodes_); }
+  index_t global_element_count() const { return static_cast<index_t>(global_elements_); }
   index_t owned_element_count() const { return solver_->element_count() - ghost_elements_; }
   index_t ghost_element_count() const { return ghost_elements_; }
   index_t halo_node_count() const { return halo_nodes_; }
@@ -666,6 +691,8 @@ class FemDecomposition {
   int rank_ = 0, size_ = 1;
   std::vector<index_t> nodes_, elements_;  // local -> global
   std::vector<unsigned char> owned_element_, owned_node_;
+  std::vector<int> holders_;
+  std::vector<std::size_t> holder_start_;
   std::vector<link> send_, recv_;
   index_t ghost_elements_ = 0, halo_nodes_ = 0;
   std::unique_ptr<solver_type> solver_;
