@@ -71,6 +71,7 @@ T take(const unsigned char*& p) {
 /// Every rank's `mine` (trivially copyable records), concatenated in rank order, on every rank.
 template <class T>
 std::vector<T> allgather_records(MPI_Comm comm, const std::vector<T>& mine) {
+  static_assert(io::bitwise_v<T>, "awj: records sent across ranks must be stored byte for byte");
   int size = 1;
   MPI_Comm_size(comm, &size);
   const int nb = static_cast<int>(mine.size() * sizeof(T));
