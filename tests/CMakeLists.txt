@@ -193,7 +193,7 @@ if(AWJ_BUILD_LINK_TEST)
   if(TARGET awj_mpi)
     file(GLOB_RECURSE _awj_mpi_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/mpi/*.hpp)
     if(NOT TARGET awj_zoltan)
-      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph)\\.hpp$")  # need Zoltan
+      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph|wear)\\.hpp$")  # need Zoltan
     endif()
     set(_inc "")
     foreach(_h ${_awj_mpi_headers})

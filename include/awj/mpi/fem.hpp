@@ -27,9 +27,10 @@
 // same state gives the same test), so every rank sharing its nodes deletes it at once; the live
 // surface of the owned elements (owned_surface_faces()) is the serial surface's share, since every
 // face neighbour of an owned element is held on its rank.
-// Not across ranks: rigid spheres and Lysmer-Kuhlemeyer faces (refused by step()) and coupling
-// forces (add_coupling_force: not summed across ranks); they act on the rank's surface, which
-// includes the ghost layer's outer faces. The per-rank solver's energy sums and its
+// Not across ranks: rigid spheres and Lysmer-Kuhlemeyer faces (refused by step()); they act on
+// the rank's surface, which includes the ghost layer's outer faces. A coupling force is the
+// caller's to give to every rank holding its node (node_holders(): every copy of a shared node is
+// stepped alike), in the same order on each; mpi/dem_fem.hpp does so. The per-rank solver's energy sums and its
 // energy-balance check count what the rank holds (shared nodes and ghost elements on every holder),
 // so the check is off in the decomposition's solver (energy_balance_limit 1e300) and energies()
 // gives the global kinetic, internal, hourglass and eroded energies over the owners; the
