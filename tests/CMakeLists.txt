@@ -237,6 +237,8 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
                  "DEM-FEM contact across ranks gives the serial run bit for bit and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_wear mpi/wear.cpp
                  "a wear map across ranks sums every impact once on its face's owner and gives the serial map bit for bit" awj_zoltan)
+    awj_mpi_test(test_mpi_sph_dem mpi/sph_dem.cpp
+                 "SPH-DEM drag across ranks gives the serial run to round-off and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()

@@ -49,8 +49,14 @@ class SphDemDrag {
 
   template <class Sim>
   void before_step(Sim& sim, real /*dt*/) {
-    auto& sph = sim.sph();
-    auto& dem = sim.dem();
+    evaluate(sim.sph(), sim.dem());
+  }
+  /// before_step's work on an SPH solver (or a view of the water near the grains, as
+  /// awj::mpi::SphDemDragDecomposition passes) and a DEM solver. active: per grain of the DEM's
+  /// store, 0 for a grain to skip (a ghost copy of another rank's grain; its external force is
+  /// left as it is); nullptr: every grain.
+  template <class SPH, class DEM>
+  void evaluate(SPH& sph, DEM& dem, const char* active = nullptr) {
     sph.update_search();  // index the particles present now (injection and outflow change them)
     [[maybe_unused]] const auto xs = sph.positions();  // unused (clang warns)
     const auto vs = sph.velocities();
@@ -71,6 +77,7 @@ class SphDemDrag {
     const auto fext = dem.external_force();
     impulse_rate_grains_ = impulse_rate_water_ = vec3::Zero();
     for (std::size_t i = 0; i < xg.size(); ++i) {
+      if (active && !active[i]) continue;
       real sw = 0, phi = 0, rho_f = 0, p_f = 0;
       vec3 u = vec3::Zero();
       sph.search().for_each_neighbour_of_point(xg[i], support, [&](index_t j, const vec3&, real r2) {
