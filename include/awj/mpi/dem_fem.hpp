@@ -470,7 +470,7 @@ class DemFemContactDecomposition {
     surf_.finish();
   }
 
-  /// After a DEM layer build: each rank keeps the contact memory of the grains it owns now.
+  /// After a DEM layer build: each rank keeps the contact memory of the grains it owns after it.
   void follow_grains() {
     layers_seen_ = dem_.layer_builds();
     if (size_ == 1) return;
