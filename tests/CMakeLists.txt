@@ -272,6 +272,23 @@ else()
   message(STATUS "no Python with VTK (python3-vtk9): the test that VTK reads the frames is not registered")
 endif()
 
+# ---- MPI: a decomposition's frames as .pvtu pieces in one .pvd series, read back by VTK ----
+if(TARGET awj_zoltan AND MPIEXEC_EXECUTABLE)
+  add_executable(test_mpi_vtk mpi/vtk.cpp)
+  target_link_libraries(test_mpi_vtk PRIVATE awj_project_options awj_zoltan)
+  if(_awj_vtk_python)
+    foreach(_n 1 2 3)
+      set(_t "mpi: a decomposition's frames as .pvtu pieces in one .pvd series read back by VTK with every grain once - ranks ${_n}")
+      add_test(NAME "${_t}"
+               COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${_n} -DWRITER=$<TARGET_FILE:test_mpi_vtk>
+                       -DPYTHON=${_awj_vtk_python} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_pvtu.py
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_pvtu_${_n} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/pvtu_run.cmake)
+      set_tests_properties("${_t}" PROPERTIES LABELS mpi TIMEOUT 120
+                           ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+    endforeach()
+  endif()
+endif()
+
 # ---- the library core includes neither CLI11 nor nlohmann/json ----
 # The umbrella header, preprocessed: every header it pulls in is listed (-M) and none may come
 # from CLI11 or nlohmann/json (only io/cli.hpp and io/json.hpp use them, outside the umbrella).

@@ -161,6 +161,10 @@ class vtk_points {
     return d.finish("UnstructuredGrid");
   }
   void save(const std::filesystem::path& path) const { write_file_atomic(path, str()); }
+  /// The point fields added so far (name, VTK type, components): what a parallel file (.pvtu)
+  /// declares for the pieces (awj::mpi::save_pvtu).
+  const std::vector<detail::named_array>& arrays() const noexcept { return arrays_; }
+  std::size_t size() const noexcept { return x_.size(); }
 
  private:
   void check(const std::string& name, std::size_t n) const {
