@@ -196,7 +196,7 @@ if(AWJ_BUILD_LINK_TEST)
   if(TARGET awj_mpi)
     file(GLOB_RECURSE _awj_mpi_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/mpi/*.hpp)
     if(NOT TARGET awj_zoltan)
-      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph)\\.hpp$")  # need Zoltan
+      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph|wear)\\.hpp$")  # need Zoltan
     endif()
     set(_inc "")
     foreach(_h ${_awj_mpi_headers})
@@ -236,6 +236,12 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
                  "DEM across ranks gives the serial run bit for bit and restarts on another rank count" awj_zoltan)
     awj_mpi_test(test_mpi_fem mpi/fem.cpp
                  "FEM across ranks gives the serial run bit for bit with erosion across the cuts and restarts on another rank count" awj_zoltan)
+    awj_mpi_test(test_mpi_dem_fem mpi/dem_fem.cpp
+                 "DEM-FEM contact across ranks gives the serial run bit for bit and conserves momentum" awj_zoltan)
+    awj_mpi_test(test_mpi_wear mpi/wear.cpp
+                 "a wear map across ranks sums every impact once on its face's owner and gives the serial map bit for bit" awj_zoltan)
+    awj_mpi_test(test_mpi_sph_dem mpi/sph_dem.cpp
+                 "SPH-DEM drag across ranks gives the serial run to round-off and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()
@@ -267,6 +273,23 @@ if(_awj_vtk_python)
                        PROPERTIES LABELS io TIMEOUT 120)
 else()
   message(STATUS "no Python with VTK (python3-vtk9): the test that VTK reads the frames is not registered")
+endif()
+
+# ---- MPI: a decomposition's frames as .pvtu pieces in one .pvd series, read back by VTK ----
+if(TARGET awj_zoltan AND MPIEXEC_EXECUTABLE)
+  add_executable(test_mpi_vtk mpi/vtk.cpp)
+  target_link_libraries(test_mpi_vtk PRIVATE awj_project_options awj_zoltan)
+  if(_awj_vtk_python)
+    foreach(_n 1 2 3)
+      set(_t "mpi: a decomposition's frames as .pvtu pieces in one .pvd series read back by VTK with every grain once - ranks ${_n}")
+      add_test(NAME "${_t}"
+               COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${_n} -DWRITER=$<TARGET_FILE:test_mpi_vtk>
+                       -DPYTHON=${_awj_vtk_python} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_pvtu.py
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_pvtu_${_n} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/pvtu_run.cmake)
+      set_tests_properties("${_t}" PROPERTIES LABELS mpi TIMEOUT 120
+                           ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+    endforeach()
+  endif()
 endif()
 
 # ---- the library core includes neither CLI11 nor nlohmann/json ----
