@@ -55,7 +55,8 @@ endfunction()
 # Smoke tests: the main examples run with their quick settings and write their summaries.
 if(AWJ_BUILD_TESTS)
   if(TARGET nozzle_mixing)
-    # --quick one-way (about 2 s of CPU): check_headlines.cmake argues each band
+    # --quick one-way (about 1.4 times the CPU of the run without breakage): check_headlines.cmake
+    # argues each band
     awj_headlines("example: nozzle_mixing --quick one-way exit speeds against the study and momentum and its grain mass balance closes"
                   nozzle_mixing nozzle_mixing "--quick --quiet")
     add_test(NAME "example: nozzle_mixing --fidelity reduced writes its summary"
@@ -70,7 +71,8 @@ if(AWJ_BUILD_TESTS)
     set_tests_properties("example: nozzle_mixing --quick --inject-at outer books its lost grains by opening - mass and count sum to the lost ones and none went through the wall"
                          PROPERTIES LABELS "example;validation" TIMEOUT 300)
     # The grain sizes with breakage on (the default) and off (check_sizes.cmake argues each
-    # check; about 10 s and 2 s of CPU)
+    # check; the run with breakage, its fragments below 100 um to the fines as --quick sets,
+    # takes about 1.4 times the CPU of the one without)
     foreach(_mode on off)
       if(_mode STREQUAL "on")
         set(_what "example: nozzle_mixing --quick breakage: injected mass = exited + present + lost + fines and the fragments reach exits.csv")
@@ -91,10 +93,10 @@ if(AWJ_BUILD_TESTS)
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
     # them writes the same outputs (docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts, wear and breakage happen in both
-    # halves: stopped at step 40000 of 80 518, at 93 us, after 17 of the run's 34
+    # halves: stopped at step 24000 of 32 161, at about 95 us, after 16 of the run's 33
     # breakages (the first at 64 us).
     awj_restart_smoke("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
-                      nozzle_mixing nozzle_restart 40000 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")
+                      nozzle_mixing nozzle_restart 24000 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")
   endif()
   # The same for the FEM examples, on coarse meshes (a fraction of a second each): taylor_bar
   # stopped at step 250 of 390 (summary.json); grain_impact at 600 m/s, normal and at 30 degrees,

@@ -118,7 +118,7 @@ int main(int argc, char** argv) try {
   c.wall_radius_mm = args.number("--two-way-radius-mm", 1.0, "two-way: radius of the SPH domain (cone walls inside it, water beyond it removed); 0: the chamber's", 0.0, 50.0);
   c.sph_skin = args.number("--two-way-skin", 0.3, "two-way: Verlet skin of the SPH neighbour lists, as a fraction of the kernel support (0: rebuilt every step)", 0.0, 1.0);
   c.inflow_mm = args.number("--two-way-inflow-mm", 5.0, "two-way: where the SPH water enters, mm from the orifice entrance (at most the chamber roof at 1 mm: the roof)", 0.0, 14.0);
-  c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at 30 m/s (at the junction unless --inject-at says otherwise), 400 us");
+  c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at 30 m/s (at the junction unless --inject-at says otherwise), 400 us, breakage fragments below 100 um to the fines");
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.out = args.text("--out", "out/nozzle_mixing", "output folder");
   c.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
@@ -129,6 +129,12 @@ int main(int argc, char** argv) try {
     throw invalid_argument("--bore-limit-mm", c.bore_limit_mm, "0 (10 % over the bore) or (" + io::csv_table::format(bore_mm) + ", 100], larger than the tube's bore");
   (void)nozzle_detail::garnet_breakage(c);  // the breakage constants and pattern, refused before anything is written
   if (c.inject_at == "auto") c.inject_at = c.fidelity == "two-way" || c.quick ? "junction" : "outer";
+  // --quick: the DEM step follows the smallest grain present (its contact time scales with its
+  // size): with fragments down to the default 20 um the one-way quick run takes 237 747 steps,
+  // 2.7 times the 88 816 without breakage. Fragments below 100 um, two thirds of the feed's
+  // smallest 150 um, go to the fines instead (106 843 steps): fragments of 100-150 um still reach
+  // the exit file, and the fines' term of the mass balance is not zero.
+  if (c.quick) c.breakage_min_diameter_um = std::max(c.breakage_min_diameter_um, 100.0);
   if (c.quick && c.fidelity == "two-way") {
     // smoke test of the two-way path: coarse water, short phases
     c.dx_um = std::max(c.dx_um, 80.0);
