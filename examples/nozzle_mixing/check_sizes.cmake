@@ -5,13 +5,14 @@
 # - Mass: injected = present + exited + lost + fines (summary.json's grain_mass_balance). Sums of a
 #   few hundred grain and fragment masses of at most 2.1e-8 kg (1.2e-6 kg in all): round-off
 #   n eps M = 300 x 1.1e-16 x 1.2e-6 kg = 4e-20 kg for each sum, so 1e-19 kg; one grain or
-#   fragment lost from the books is 1e-11 kg or more (a 20 um fragment: 1.7e-11 kg).
+#   fragment lost from the books is 1e-11 kg or more (a 20 um fragment, the default floor: 1.7e-11 kg;
+#   --quick simulates none below 100 um).
 # - Count: injected + fragments - broken = present + exited + lost (each breakage removes its
 #   parent and adds its fragments), exact.
 # - exits.csv (what the kerf and whole-stage cases replay) has one row per exit, and the masses of
 #   its diameters (garnet, 4100 kg/m3) sum to exited_kg: the diameters are written with 10
 #   significant digits (5e-10 relative) and read here to 1e-5 um (truncated: each cube low by at
-#   most 3 x 1e-5 um / d, 1.5e-6 for the smallest simulated fragment, 20 um), so the sum is
+#   most 3 x 1e-5 um / d, 1.5e-6 for a 20 um fragment, the default floor; --quick's is 100 um), so the sum is
 #   checked to 2e-6 relative; a missing or doubled exit is 1e-3 of the sum or more.
 # - The feed against its law: the truncated normal by number (mean 180 um, sd 20 um, 150-212 um)
 #   has the mass median 184.854 um and the mass-weighted mean diameter D[4,3] 184.206 um
@@ -26,6 +27,13 @@
 #   as well: the small grains are the fast ones and leave first, 168.5 um against the feed's
 #   183.6 um with --breakage off; it is the check the run's summary states, not evidence of
 #   breakage by itself: the exits below 150 um are.)
+# - with --quick's floor (summary.json's breakage.min_diameter_um >= 100) and at least 5
+#   breakages, some mass went to the fines, so that the balance's fines term is not zero: a
+#   feed grain of d <= 212 um split into 4 Hill & Ng fragments with q = 1 (uniform volume
+#   fractions, whose smallest exceeds a with probability (1 - 4a)^3) keeps every fragment above
+#   100 um, a > (100 / d)^3 >= 0.105, with probability at most (1 - 0.42)^3 = 0.195, so n
+#   breakages send nothing to the fines with probability at most 0.195^n (3e-4 at n = 5; the quick
+#   run has 9).
 # MODE=off: nothing broke and nothing went to the fines (exact), and every exit's diameter lies in
 #   the feed's 150-212 um (to the 10 digits written): the exits are feed grains.
 include(${CMAKE_CURRENT_LIST_DIR}/../summary_number.cmake)
@@ -134,6 +142,15 @@ if(MODE STREQUAL "on")
     fail("exit mass median ${_ep50} um above the feed's ${_fp50} um")
   else()
     pass("exit mass median ${_ep50} um <= the feed's ${_fp50} um")
+  endif()
+  number(_floor breakage min_diameter_um)
+  number(_breakages broken_share breakages)
+  if(_floor GREATER_EQUAL 100 AND _breakages GREATER_EQUAL 5)
+    if(NOT _fines GREATER 0)
+      fail("${_breakages} breakages with the ${_floor} um floor sent nothing to the fines")
+    else()
+      pass("${_breakages} breakages with the ${_floor} um floor: ${_fines} kg to the fines")
+    endif()
   endif()
 elseif(MODE STREQUAL "off")
   if(NOT _broken EQUAL 0 OR NOT _fragments_count EQUAL 0 OR NOT _fines EQUAL 0)
