@@ -141,9 +141,12 @@ if(AWJ_BUILD_TESTS)
     awj_restart_smoke("example: whole_stage --quick stopped and restarted from its checkpoint writes the same outputs"
                       whole_stage whole_stage_restart 3000 EVERY 1000
                       FILES summary.json,force.csv,grains.pvd,block.pvd,grains_0002.vtu,block_0002.vtu ARGS "${_ws_quick}")
+    # the grains-and-water restart ends at 14 us: the jet is on the block from 5.4 us, so both
+    # halves (stopped at step 3000, about 11 us) run with water in contact with the block; the
+    # 6 us more of the quick run's 20 us add nothing that a restart could lose
     awj_restart_smoke("example: whole_stage --fidelity grains-and-water --quick stopped and restarted from its checkpoint writes the same outputs"
                       whole_stage whole_stage_water_restart 3000 EVERY 1000
-                      FILES summary.json,force.csv,water.pvd,block.pvd,water_0002.vtu,block_0002.vtu ARGS "${_ws_quick} --fidelity grains-and-water")
+                      FILES summary.json,force.csv,water.pvd,block.pvd,water_0002.vtu,block_0002.vtu ARGS "${_ws_quick} --fidelity grains-and-water --end-us 14")
     set_tests_properties("example: whole_stage --fidelity grains-and-water --quick stopped and restarted from its checkpoint writes the same outputs"
                          PROPERTIES TIMEOUT 900 COST 100)
     foreach(_bad
