@@ -55,7 +55,8 @@ endfunction()
 # Smoke tests: the main examples run with their quick settings and write their summaries.
 if(AWJ_BUILD_TESTS)
   if(TARGET nozzle_mixing)
-    # --quick one-way (about 2 s of CPU): check_headlines.cmake argues each band
+    # --quick one-way (about 1.4 times the CPU of the run without breakage): check_headlines.cmake
+    # argues each band
     awj_headlines("example: nozzle_mixing --quick one-way exit speeds against the study and momentum and its grain mass balance closes"
                   nozzle_mixing nozzle_mixing "--quick --quiet")
     add_test(NAME "example: nozzle_mixing --fidelity reduced writes its summary"
@@ -70,7 +71,8 @@ if(AWJ_BUILD_TESTS)
     set_tests_properties("example: nozzle_mixing --quick --inject-at outer books its lost grains by opening - mass and count sum to the lost ones and none went through the wall"
                          PROPERTIES LABELS "example;validation" TIMEOUT 300)
     # The grain sizes with breakage on (the default) and off (check_sizes.cmake argues each
-    # check; about 10 s and 2 s of CPU)
+    # check; the run with breakage, its fragments below 100 um to the fines as --quick sets,
+    # takes about 1.4 times the CPU of the one without)
     foreach(_mode on off)
       if(_mode STREQUAL "on")
         set(_what "example: nozzle_mixing --quick breakage: injected mass = exited + present + lost + fines and the fragments reach exits.csv")
@@ -91,10 +93,10 @@ if(AWJ_BUILD_TESTS)
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
     # them writes the same outputs (docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts, wear and breakage happen in both
-    # halves: stopped at step 40000 of 80 518, at 93 us, after 17 of the run's 34
+    # halves: stopped at step 24000 of 32 161, at about 95 us, after 16 of the run's 33
     # breakages (the first at 64 us).
     awj_restart_smoke("example: nozzle_mixing --quick stopped and restarted from its checkpoint writes the same outputs"
-                      nozzle_mixing nozzle_restart 40000 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")
+                      nozzle_mixing nozzle_restart 24000 ARGS "--quick --quiet --end-us 120 --feed-speed-m-s 100 --abrasive-kg-min 1")
   endif()
   # The same for the FEM examples, on coarse meshes (a fraction of a second each): taylor_bar
   # stopped at step 250 of 390 (summary.json); grain_impact at 600 m/s, normal and at 30 degrees,
@@ -139,9 +141,12 @@ if(AWJ_BUILD_TESTS)
     awj_restart_smoke("example: whole_stage --quick stopped and restarted from its checkpoint writes the same outputs"
                       whole_stage whole_stage_restart 3000 EVERY 1000
                       FILES summary.json,force.csv,grains.pvd,block.pvd,grains_0002.vtu,block_0002.vtu ARGS "${_ws_quick}")
+    # the grains-and-water restart ends at 14 us: the jet is on the block from 5.4 us, so both
+    # halves (stopped at step 3000, about 11 us) run with water in contact with the block; the
+    # 6 us more of the quick run's 20 us add nothing that a restart could lose
     awj_restart_smoke("example: whole_stage --fidelity grains-and-water --quick stopped and restarted from its checkpoint writes the same outputs"
                       whole_stage whole_stage_water_restart 3000 EVERY 1000
-                      FILES summary.json,force.csv,water.pvd,block.pvd,water_0002.vtu,block_0002.vtu ARGS "${_ws_quick} --fidelity grains-and-water")
+                      FILES summary.json,force.csv,water.pvd,block.pvd,water_0002.vtu,block_0002.vtu ARGS "${_ws_quick} --fidelity grains-and-water --end-us 14")
     set_tests_properties("example: whole_stage --fidelity grains-and-water --quick stopped and restarted from its checkpoint writes the same outputs"
                          PROPERTIES TIMEOUT 900 COST 100)
     foreach(_bad
