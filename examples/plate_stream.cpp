@@ -1,6 +1,6 @@
 // examples/plate_stream: the study's workpiece (C45 plate 10 x 10 x 2 mm, Johnson-Cook + Mie-
 // Gruneisen, non-reflecting sides and bottom) under a stream of mesh-80 garnet grains at the
-// abrasive mass flow of the study, through the jet footprint (fem/plate_stream.hpp); optionally
+// abrasive mass flow of the study, through the jet footprint (cases/plate_stream.hpp); optionally
 // the water jet's pressure as well (--water-speed-m-s). Reports the resultant force on the plate
 // and the peak von Mises stress, for comparison with the study's ~50 N and 170 MPa.
 //   plate_stream --grain-speed-m-s 600 --mass-flow-kg-min 0.18 --end-us 40 --out out/plate_stream
@@ -11,7 +11,7 @@
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/fem.hpp>
-#include <awj/fem/plate_stream.hpp>
+#include <awj/cases/plate_stream.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -19,7 +19,7 @@
 int main(int argc, char** argv) try {
   using namespace awj;
   io::cli args(argc, argv, "plate_stream: the study's C45 plate under a stream of garnet grains (explicit FEM)");
-  fem::plate_stream_case c;
+  cases::plate_stream_case c;
   c.width_m = units::mm(args.number("--width-mm", 10.0, "plate width and length", 0.2, 100.0));
   c.thickness_m = units::mm(args.number("--thickness-mm", 2.0, "plate thickness", 0.05, 50.0));
   c.footprint_diameter_m = units::mm(args.number("--footprint-mm", 1.02, "jet footprint diameter (grains arrive inside it)", 0.01, 50.0));
@@ -39,7 +39,7 @@ int main(int argc, char** argv) try {
   const std::string out = args.text("--out", "out/plate_stream", "output folder");
   if (args.finish()) return 0;
 
-  const auto r = fem::run_plate_stream(c);
+  const auto r = cases::run_plate_stream(c);
   io::csv_table t({"time_us", "force_N", "grain_force_N", "max_von_mises_MPa", "grains_in_contact"});
   for (const auto& h : r.history)
     t.row({units::to_us(h.time_s), h.force_z_N, h.grain_force_z_N, h.max_von_mises_Pa * 1e-6, static_cast<double>(h.grains_in_contact)});

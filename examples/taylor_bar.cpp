@@ -12,7 +12,7 @@
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/fem.hpp>
-#include <awj/fem/taylor_bar.hpp>
+#include <awj/cases/taylor_bar.hpp>
 #include <awj/io/interrupt.hpp>
 #include <cstdio>
 #include <exception>
@@ -20,7 +20,7 @@
 int main(int argc, char** argv) try {
   using namespace awj;
   io::cli args(argc, argv, "taylor_bar: Taylor impact of a Johnson-Cook bar on a rigid wall (quarter symmetry)");
-  fem::taylor_bar_case c;
+  cases::taylor_bar_case c;
   c.length_m = units::mm(args.number("--length-mm", 25.4, "bar length", 0.1, 1000.0));
   c.diameter_m = units::mm(args.number("--diameter-mm", 7.62, "bar diameter", 0.1, 500.0));
   c.speed_m_s = args.number("--speed-m-s", 208.0, "impact speed", 1.0, 2000.0);
@@ -48,7 +48,7 @@ int main(int argc, char** argv) try {
   fem::JohnsonCook1983 check(c.jc);  // validates the material before the run
   (void)check;
 
-  const auto r = fem::run_taylor_bar(c);
+  const auto r = cases::run_taylor_bar(c);
   if (r.stopped) {  // the summary describes a finished run: none here
     std::printf("taylor_bar: stopped at step %lld; continue with --restart %s\n", static_cast<long long>(r.steps),
                 r.last_checkpoint.string().c_str());

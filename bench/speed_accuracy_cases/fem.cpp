@@ -1,6 +1,6 @@
 // bench/speed_accuracy_cases/fem.cpp: the FEM case of bench/speed_accuracy and the FEM rows of the
 // stability map.
-//   taylor_bar : 4340 steel at 208 m/s (fem::run_taylor_bar, the set-up of the test "fem: Taylor
+//   taylor_bar : 4340 steel at 208 m/s (cases::run_taylor_bar, the set-up of the test "fem: Taylor
 //                bar 4340 ..."), quarter-bar meshes from 2 x 2 x 15 to the default 6 + 5 x 60;
 //                relative errors of the final length ratio (measured 0.885) and of the foot
 //                diameter (11.1 mm), charted as two cases (taylor_bar_length, taylor_bar_foot).
@@ -11,7 +11,7 @@
 //                (the test "fem: a rigid sphere bouncing ..."), sphere radius 0.1-0.8 mm, with
 //                hourglass control off (viscous kappa 0), viscous (kappa 0.1) and stiffness
 //                (kappa 0.05), at the default hourglass check (10 % of the peak internal energy).
-//   kerf_fem   : the resolved FEM point of the kerf chart. A small C45 block (fem/plate_stream.hpp:
+//   kerf_fem   : the resolved FEM point of the kerf chart. A small C45 block (cases/plate_stream.hpp:
 //                Johnson-Cook, Mie-Gruneisen, JC damage erodes elements at D = 1, non-reflecting
 //                sides and bottom) under a stream of mesh-80 grains at the kerf case's impact speed,
 //                normal to the surface, landing within a 0.12 mm patch (the bottom of the kerf under
@@ -24,8 +24,8 @@
 //                per grain against the law's. Not a resolved kerf: a kerf pass is ~1e5 grains on the
 //                centreline over a 15 mm deep, sloping front (docs/speed-accuracy.md gives the cost).
 #include <awj/fem.hpp>
-#include <awj/fem/plate_stream.hpp>
-#include <awj/fem/taylor_bar.hpp>
+#include <awj/cases/plate_stream.hpp>
+#include <awj/cases/taylor_bar.hpp>
 #include <awj/models/kerf_case.hpp>
 #include <cmath>
 
@@ -35,6 +35,7 @@ namespace sa {
 namespace {
 using namespace awj;
 using namespace awj::fem;
+using namespace awj::cases;
 
 
 constexpr real E = 210e9, nu = 0.30, rho0 = 7850;
@@ -84,7 +85,7 @@ void taylor_bar_rows(io::csv_table& t, bool quick) {
   const std::vector<mesh> meshes = quick ? std::vector<mesh>{{2, 2, 15}, {3, 2, 24}, {4, 3, 40}}
                                          : std::vector<mesh>{{2, 2, 15}, {3, 2, 24}, {4, 3, 40}, {6, 5, 60}, {8, 6, 80}};
   for (const auto& m : meshes) {
-    fem::taylor_bar_case c;
+    cases::taylor_bar_case c;
     c.n_r = m.n_r;
     c.n_o = m.n_o;
     c.nz = m.nz;

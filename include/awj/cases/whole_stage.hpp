@@ -36,7 +36,7 @@
 #include "../dem.hpp"
 #include "../dem/recorded_source.hpp"
 #include "../fem.hpp"
-#include "../fem/plate_stream.hpp"
+#include "plate_stream.hpp"
 #include "../io/checkpoint_outputs.hpp"
 #include "../io/interrupt.hpp"
 #include "../io/plot.hpp"
@@ -203,7 +203,7 @@ std::string run_scene(const whole_stage_case& c, prepared pr, W water) {
   // elastically; the energy-balance check stays on
   fo.hourglass_energy_limit = c.hourglass_limit;
   fo.hourglass_kinetic_limit = c.hourglass_limit;
-  const auto jc = fem::plate_stream_case::c45();
+  const auto jc = cases::plate_stream_case::c45();
   // Mie-Gruneisen steel of docs/reference-data.md (c0 4569, s 1.49, gamma0 2.17), density 7850
   Block block(std::move(pr.mesh), fem::JohnsonCook1983(jc), eos::MieGruneisen(7850, 4569, 1.49, 2.17), fem::FlanaganBelytschkoStiffness1981(0.05),
               fem::JohnsonCookDamage1985(fem::JohnsonCookDamage1985::steel_1045()), fo);

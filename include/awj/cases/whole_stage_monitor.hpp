@@ -14,7 +14,7 @@
 #include "../dem.hpp"
 #include "../dem/recorded_source.hpp"
 #include "../fem.hpp"
-#include "../fem/plate_stream.hpp"
+#include "plate_stream.hpp"
 #include "../io/checkpoint_outputs.hpp"
 #include "../io/interrupt.hpp"
 #include "../io/plot.hpp"

@@ -9,7 +9,7 @@
 #include <awj/awj.hpp>
 #include <awj/dem.hpp>
 #include <awj/fem.hpp>
-#include <awj/fem/plate_stream.hpp>
+#include <awj/cases/plate_stream.hpp>
 #include <awj/geometry/nozzle.hpp>
 #include <awj/geometry/stl.hpp>
 #include <awj/models/grain_acceleration.hpp>
@@ -79,7 +79,7 @@ TEST_CASE("docs: the DEM interface for couplings compiles and runs as docs/dem.m
 }
 
 TEST_CASE("docs: the FEM usage of docs/fem.md compiles and runs") {
-  const fem::JohnsonCook1983::parameters jc_params = fem::plate_stream_case::c45();
+  const fem::JohnsonCook1983::parameters jc_params = cases::plate_stream_case::c45();
   const vec3 pos(0, 0, 60e-6), vel(0, 0, -100);
   const real radius_m = 50e-6, mass_kg = 4100 * 4.0 / 3.0 * units::pi * std::pow(radius_m, 3);
   // doc: fem.md usage

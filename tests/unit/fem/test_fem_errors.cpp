@@ -7,14 +7,15 @@
 #include "../bad_input.hpp"
 
 #include <awj/fem.hpp>
-#include <awj/fem/plate_stream.hpp>
-#include <awj/fem/taylor_bar.hpp>
+#include <awj/cases/plate_stream.hpp>
+#include <awj/cases/taylor_bar.hpp>
 #include <functional>
 #include <string>
 #include <vector>
 
 using namespace awj;
 using namespace awj::fem;
+using namespace awj::cases;
 using namespace awj::eos;
 
 namespace {

@@ -3,13 +3,14 @@
 #include <doctest/doctest.h>
 
 #include <awj/fem.hpp>
-#include <awj/fem/taylor_bar.hpp>
+#include <awj/cases/taylor_bar.hpp>
 #include <cmath>
 
 #include "../approx.hpp"
 
 using namespace awj;
 using namespace awj::fem;
+using namespace awj::cases;
 using namespace awj::eos;
 
 TEST_SUITE("validation") {

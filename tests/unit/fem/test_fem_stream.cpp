@@ -4,17 +4,18 @@
 
 #include <awj/fem.hpp>
 #include <awj/fem/crater.hpp>
-#include <awj/fem/plate_stream.hpp>
+#include <awj/cases/plate_stream.hpp>
 #include <cmath>
 
 #include "../approx.hpp"
 
 using namespace awj;
 using namespace awj::fem;
+using namespace awj::cases;
 using namespace awj::eos;
 
 namespace {
-// A small version of the study's plate (fem/plate_stream.hpp): 1.2 x 1.2 x 0.4 mm, 60 um elements
+// A small version of the study's plate (cases/plate_stream.hpp): 1.2 x 1.2 x 0.4 mm, 60 um elements
 // under a 0.5 mm footprint, non-reflecting sides and bottom; grains 180 um, 600 m/s. The mass
 // flow is 4 x the study's 0.18 kg/min so that six grains arrive in 6.2 us (one every 1.04 us,
 // each contact about 0.3 us): the balance below holds for any flow, this one keeps the test cheap.

@@ -1,4 +1,4 @@
-// awj/fem/taylor_bar.hpp: the Taylor impact test (Taylor 1948; G. I. Taylor, "The use of flat-
+// awj/cases/taylor_bar.hpp: the Taylor impact test (Taylor 1948; G. I. Taylor, "The use of flat-
 // ended projectiles for determining dynamic yield stress I", Proc. R. Soc. A 194, 289-299): a
 // round bar hits a rigid, frictionless wall end-on; the final length and the diameter of the
 // mushroomed foot measure the dynamic flow stress. Run here as a quarter of the bar (symmetry
@@ -14,15 +14,15 @@
 #include "../io/checkpoint.hpp"
 #include "../io/interrupt.hpp"
 #include "../io/progress.hpp"
-#include "material.hpp"
-#include "mesh.hpp"
-#include "solver.hpp"
+#include "../fem/material.hpp"
+#include "../fem/mesh.hpp"
+#include "../fem/solver.hpp"
 
-namespace awj::fem {
+namespace awj::cases {
 
 struct taylor_bar_case {
   real length_m = 25.4e-3, diameter_m = 7.62e-3, speed_m_s = 208.0, density_kg_m3 = 7830.0;
-  JohnsonCook1983::parameters jc{};  // defaults: 4340 of docs/reference-data.md
+  fem::JohnsonCook1983::parameters jc{};  // defaults: 4340 of docs/reference-data.md
   // mesh of the quarter bar: n_r x n_r inner square, n_o radial outer layers, nz axial layers
   // graded toward the impact end by axial_grading (largest / smallest element length)
   index_t n_r = 6, n_o = 5, nz = 60;
@@ -60,10 +60,10 @@ inline taylor_bar_result run_taylor_bar(const taylor_bar_case& c) {
   if ((c.checkpoint_every > 0 || c.stop_after_steps > 0) && c.checkpoint_dir.empty())
     throw invalid_argument("checkpoint_dir", "(empty)", "a folder, needed by checkpoint_every and stop_after_steps");
   const real R = 0.5 * c.diameter_m;
-  auto mesh = quarter_cylinder_mesh(R, c.length_m, c.n_r, c.n_o, c.nz, 0.0, grading{c.axial_grading, grading::end::min});
-  const auto zs = graded_coordinates(c.length_m, c.nz, grading{c.axial_grading, grading::end::min});
-  JohnsonCook1983 jc(c.jc);
-  Solver<JohnsonCook1983, eos::LinearBulk> s(std::move(mesh), jc, eos::LinearBulk::from_E_nu(c.density_kg_m3, c.jc.E_Pa, c.jc.poisson));
+  auto mesh = fem::quarter_cylinder_mesh(R, c.length_m, c.n_r, c.n_o, c.nz, 0.0, fem::grading{c.axial_grading, fem::grading::end::min});
+  const auto zs = fem::graded_coordinates(c.length_m, c.nz, fem::grading{c.axial_grading, fem::grading::end::min});
+  fem::JohnsonCook1983 jc(c.jc);
+  fem::Solver<fem::JohnsonCook1983, eos::LinearBulk> s(std::move(mesh), jc, eos::LinearBulk::from_E_nu(c.density_kg_m3, c.jc.E_Pa, c.jc.poisson));
   s.symmetry_plane(0, 0.0, 1e-9 * R);
   s.symmetry_plane(1, 0.0, 1e-9 * R);
   s.rigid_wall(2, 0.0, +1);
@@ -117,4 +117,4 @@ inline taylor_bar_result run_taylor_bar(const taylor_bar_case& c) {
   return r;
 }
 
-}  // namespace awj::fem
+}  // namespace awj::cases

@@ -1,4 +1,4 @@
-// awj/fem/plate_stream.hpp: the workpiece of the reference study under a stream of grains.
+// awj/cases/plate_stream.hpp: the workpiece of the reference study under a stream of grains.
 //
 // The plate of the study (docs/reference-study.md): C45, 10 x 10 x 2 mm, Johnson-Cook plasticity with a
 // Mie-Gruneisen EOS, non-reflecting sides (here also the bottom: the study's plate is a piece of a
@@ -29,12 +29,12 @@
 
 #include "../core/errors.hpp"
 #include "../core/units.hpp"
-#include "crater.hpp"
-#include "material.hpp"
-#include "mesh.hpp"
-#include "solver.hpp"
+#include "../fem/crater.hpp"
+#include "../fem/material.hpp"
+#include "../fem/mesh.hpp"
+#include "../fem/solver.hpp"
 
-namespace awj::fem {
+namespace awj::cases {
 
 struct plate_stream_case {
   real width_m = 10e-3, thickness_m = 2e-3;
@@ -53,13 +53,13 @@ struct plate_stream_case {
   real water_ramp_s = 1e-6;
   real study_cell_m = 125e-6;          ///< averaging cell for the study-resolution von Mises
   real hourglass_limit = 0.3;
-  real hourglass_kinetic_limit = 0.1;   ///< solver_options::hourglass_kinetic_limit
+  real hourglass_kinetic_limit = 0.1;   ///< fem::solver_options::hourglass_kinetic_limit
   std::uint64_t seed = 1;
-  JohnsonCook1983::parameters jc = c45();
+  fem::JohnsonCook1983::parameters jc = c45();
 
   /// C45 of docs/reference-data.md: Jaspers & Dautzenberg 2002 Johnson-Cook, E 210 GPa, nu 0.30, c_p 486.
-  static JohnsonCook1983::parameters c45() {
-    JohnsonCook1983::parameters p;
+  static fem::JohnsonCook1983::parameters c45() {
+    fem::JohnsonCook1983::parameters p;
     p.E_Pa = 210e9;
     p.poisson = 0.30;
     p.A_Pa = 553.1e6;
@@ -123,9 +123,9 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
   require_positive("study_cell_m", c.study_cell_m);
   if (c.nz < 1) throw invalid_argument("nz", c.nz, ">= 1");
   const index_t n_core = std::max<index_t>(1, static_cast<index_t>(std::lround(c.core_width_m / c.core_element_m)));
-  const auto xs = core_graded_coordinates(c.width_m, c.core_width_m, n_core, c.n_outer);
+  const auto xs = fem::core_graded_coordinates(c.width_m, c.core_width_m, n_core, c.n_outer);
   // z: top layer core_element_m thick, growing geometrically to the bottom
-  const real rz = geometric_ratio_for(c.thickness_m, c.core_element_m, c.nz);
+  const real rz = fem::geometric_ratio_for(c.thickness_m, c.core_element_m, c.nz);
   std::vector<real> zs{0.0};
   {
     std::vector<real> dz;
@@ -134,14 +134,14 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
     for (auto it = dz.rbegin(); it != dz.rend(); ++it) zs.push_back(zs.back() + *it);
     zs.back() = c.thickness_m;
   }
-  auto mesh = box_mesh(vec3(-0.5 * c.width_m, -0.5 * c.width_m, -c.thickness_m), {xs, xs, zs});
-  solver_options opt;
+  auto mesh = fem::box_mesh(vec3(-0.5 * c.width_m, -0.5 * c.width_m, -c.thickness_m), {xs, xs, zs});
+  fem::solver_options opt;
   opt.hourglass_energy_limit = c.hourglass_limit;
   opt.hourglass_kinetic_limit = c.hourglass_kinetic_limit;
-  using plate_solver = Solver<JohnsonCook1983, eos::MieGruneisen, FlanaganBelytschkoStiffness1981, JohnsonCookDamage1985>;
+  using plate_solver = fem::Solver<fem::JohnsonCook1983, eos::MieGruneisen, fem::FlanaganBelytschkoStiffness1981, fem::JohnsonCookDamage1985>;
   // Mie-Gruneisen steel of docs/reference-data.md (c0 4569, s 1.49, gamma0 2.17), density 7850
-  plate_solver s(std::move(mesh), JohnsonCook1983(c.jc), eos::MieGruneisen(7850, 4569, 1.49, 2.17), FlanaganBelytschkoStiffness1981(0.05),
-                 JohnsonCookDamage1985(JohnsonCookDamage1985::steel_1045()), opt);
+  plate_solver s(std::move(mesh), fem::JohnsonCook1983(c.jc), eos::MieGruneisen(7850, 4569, 1.49, 2.17), fem::FlanaganBelytschkoStiffness1981(0.05),
+                 fem::JohnsonCookDamage1985(fem::JohnsonCookDamage1985::steel_1045()), opt);
   s.non_reflecting_faces([](const vec3&, const vec3& n) { return n.z() < 0.5; });  // sides and bottom
 
   plate_stream_result r;
@@ -214,7 +214,7 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
         // uniform in the footprint disc: r = R_f sqrt(u), theta = 2 pi u'
         const real rr = 0.5 * c.footprint_diameter_m * std::sqrt(detail::uniform01(rng));
         const real th = 2 * units::pi * detail::uniform01(rng);
-        rigid_sphere g;
+        fem::rigid_sphere g;
         g.radius_m = R;
         g.mass_kg = r.grain_mass_kg;
         // released at next_release; if the step overshot it, placed where it would be now
@@ -287,10 +287,10 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
     const real ie = s.internal_energy_J() + s.eroded().internal_energy_J;
     r.hourglass_to_internal = ie > 0 ? s.hourglass_energy_J() / ie : 0;
   }
-  const crater_measure cm = measure_crater(s, 0.0);
+  const fem::crater_measure cm = fem::measure_crater(s, 0.0);
   r.crater_volume_m3 = cm.volume_m3;
   r.crater_depth_m = cm.depth_m;
   return r;
 }
 
-}  // namespace awj::fem
+}  // namespace awj::cases
