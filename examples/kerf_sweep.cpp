@@ -2,14 +2,15 @@
 // One parameter at a time around the base point (360 MPa, 3 mm, 80 mm/min, 0.18 kg/min; the
 // pressure series at 0.12 kg/min as the study states): 5 + 5 + 5 + 4 = 19 cuts, of which the base
 // point appears in three sweeps (18 distinct runs + the pressure series' 360 MPa at 0.12 kg/min).
-//   kerf_sweep --out out/kerf_sweep [--cell-um 10] [--exits FILE [--kernel-um B]] [--no-plot] [--calibrate]
+//   kerf_sweep --out out/kerf_sweep [--cell-um 10] [--cone | --exits FILE [--kernel-um B]] [--no-plot] [--calibrate]
 // writes kerf_sweep.csv (sweep,pressure_MPa,abrasive_kg_min,traverse_mm_min,standoff_mm,depth_mm,
 // top_width_mm,jet_lag_deg), profiles.csv (every cross-section), fronts.csv (every centre-line
 // cutting front in the jet's frame), summary.json, and one PNG per sweep through
 // scripts/plot_kerf.py when python3 with matplotlib is there. --calibrate recomputes the one
 // calibrated constant (the erosion flow stress, kerf_calibration.hpp) at the base point and
 // prints it. --exits takes the jet from a nozzle run's recorded exits (exits.csv of
-// nozzle_mixing; models::NozzleJet) instead of the Yanaida cone, with the same constant.
+// nozzle_mixing; models::NozzleJet) instead of the divergent bore (models::DivergentBoreJet, the
+// default), with the same constant; --cone takes the Yanaida cone with the parabolic profile.
 // classical.csv holds, for every run, the depths of the classical models at the same process
 // point and grain speed (models/classical_kerf.hpp: Hashish 1989 with its wall friction fitted at
 // the base point, Zeng-Kim 1993 with no constant fitted), which the charts draw beside ours.
@@ -78,6 +79,7 @@ int main(int argc, char** argv) try {
   const std::string script = args.text("--plot-script", "scripts/plot_kerf.py", "path of the plotting script");
   const std::string exits_file = args.text("--exits", "", "recorded grain exits of a nozzle run (exits.csv); empty: the Yanaida cone");
   const double kernel_um = args.number("--kernel-um", 0.0, "kernel width of the nozzle jet's flux estimate (0: Silverman's rule)", 0.0, 1000.0);
+  const bool cone = args.flag("--cone", "the Yanaida cone with the parabolic profile instead of the divergent bore (same constant)");
   if (args.finish()) return 0;
 
   if (calibrate) {
@@ -94,7 +96,8 @@ int main(int argc, char** argv) try {
     models::kerf_case_result r;
   };
   std::vector<run> runs;
-  const models::kerf_process base;
+  models::kerf_process base;
+  if (cone) base.jet = models::kerf_jet::yanaida_cone;
   for (double MPa : {200.0, 240.0, 280.0, 320.0, 360.0}) {
     run r{"pressure", base, {}};
     r.p.pressure_Pa = units::MPa(MPa);
@@ -191,7 +194,7 @@ int main(int argc, char** argv) try {
   fronts.save(out + "/fronts.csv");
   io::json_object s;
   s.set("runs", static_cast<long long>(runs.size())).set("wall_seconds", seconds).set("cell_um", cell_um).set("ranks", static_cast<long long>(ranks));
-  s.set("jet", exits_file.empty() ? std::string("Yanaida cone, parabolic profile") : std::string("nozzle exits"));
+  s.set("jet", !exits_file.empty() ? std::string("nozzle exits") : cone ? std::string("Yanaida cone, parabolic profile") : std::string("divergent bore"));
   if (!exits_file.empty()) s.set("exits_file", exits_file).set("exits", static_cast<long long>(exits.grains.size()));
   s.set("erosion_flow_stress_Pa", base.erosion.flow_stress_Pa()).set("calibration_depth_mm", models::kerf_calibration_depth_mm);
   s.set("hashish_friction_per_s_fitted_at_base_point", friction_per_s);

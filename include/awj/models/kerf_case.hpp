@@ -6,12 +6,14 @@
 //   -> grain and water speed at the focusing-tube exit (drag ODE; the water crosses the bore as
 //      the spray that carries its mass flow, droplet-impaction drag, by default; the filled bore
 //      with Schiller-Naumann drag as an option)                              grain_acceleration.hpp
-//   -> jet radius at the workpiece (Yanaida, linear, from the tube diameter) jet_structure.hpp
+//   -> the jet at the workpiece: the tube's bore carried ballistically over the standoff with the
+//      grains' spread of directions (a Gaussian fringe beyond the bore), by default; the Yanaida
+//      cone with the parabolic profile as the option                divergent_jet.hpp, jet_structure.hpp
 //   -> the grains' speed at depth in the kerf: the water sheet running down the cutting front,
 //      slowed by wall friction (Haaland) and the grains it carries            kerf_water.hpp
 //   -> one traverse over a cross-section height field, the section's history being the steady
 //      cutting front in the jet's frame: grains strike the front at its real angle (both
-//      slopes), Finnie + Bitter erosion with repeated impacts, parabolic flux profile
+//      slopes), Finnie + Bitter erosion with repeated impacts
 //                                               kerf.hpp, wear/bitter1963.hpp, wear/repeated_impacts.hpp
 //   The one calibrated constant is the erosion flow stress of C45 (Finnie's p, with Bitter's
 //   eps = p), fitted at the base point (kerf_calibration.hpp).
@@ -35,11 +37,18 @@
 #include "jet_structure.hpp"
 #include "kerf.hpp"
 #include "classical_kerf.hpp"
+#include "divergent_jet.hpp"
 #include "kerf_calibration.hpp"
 #include "kerf_water.hpp"
 #include "nozzle_jet.hpp"
 
 namespace awj::models {
+
+/// The jet at the workpiece in run_kerf_case(kerf_process).
+enum class kerf_jet {
+  divergent_bore,  ///< DivergentBoreJet: the bore with the grains' spread over the standoff (default)
+  yanaida_cone,    ///< ParabolicProfile within the Yanaida radius (all grains inside R)
+};
 
 /// Process parameters of one cut (Table 2's four, SI) and the nozzle (Table 1).
 struct kerf_process {
@@ -58,8 +67,12 @@ struct kerf_process {
   real grain_diameter_m = units::mm(0.18);
   real grain_density_kg_m3 = 4100.0;
   real grain_entry_speed_m_s = 10.0;  ///< entering the tube; the exit speed barely depends on it
-  // jet spreading: divergence half-angle of 2 degrees (C = tan 2 deg), an assumed value, not fitted
+  // jet spreading: divergence half-angle of 2 degrees (C = tan 2 deg), an assumed value, not fitted;
+  // the Yanaida radius a + C h, and for the divergent bore the r.m.s. divergence C / 2 per
+  // transverse direction (divergent_jet.hpp)
   real spreading_coefficient = 0.03492076949174773;
+  /// The jet's radial flux at the workpiece (run_kerf_case(kerf_process)).
+  kerf_jet jet = kerf_jet::divergent_bore;
   /// true (default): the water crosses the focusing tube as the spray that carries its mass
   /// flow (coupling::DropletImpaction drag; conserves the water's mass flow); false: the water
   /// fills the bore (Schiller-Naumann drag in a continuum that carries 10-12 times the orifice's
@@ -193,9 +206,17 @@ kerf_case_result run_kerf_case_with(const kerf_process& p, const P& profile, rea
   return r;
 }
 
-/// Run the whole chain for one process point; P is the jet's radial flux profile (JetProfile),
-/// the Yanaida cone of radius R with profile P{}.
-template <class P = ParabolicProfile>
+/// Run the whole chain for one process point with the jet p.jet: the divergent bore (default,
+/// DivergentBoreJet::for_spreading) or the Yanaida cone with the parabolic profile.
+inline kerf_case_result run_kerf_case(const kerf_process& p, real cell_m = units::um(10)) {
+  p.validate();
+  if (p.jet == kerf_jet::yanaida_cone) return run_kerf_case_with(p, ParabolicProfile{}, cell_m);
+  return run_kerf_case_with(p, DivergentBoreJet::for_spreading(p.tube_diameter_m, p.spreading_coefficient, p.standoff_m), cell_m);
+}
+
+/// Run the whole chain for one process point with the Yanaida cone of radius R and the flux
+/// profile P{} (a JetProfile), whatever p.jet says.
+template <class P>
 kerf_case_result run_kerf_case(const kerf_process& p, real cell_m = units::um(10)) {
   return run_kerf_case_with(p, P{}, cell_m);
 }
