@@ -195,19 +195,29 @@ elseif(CASE STREQUAL "kerf_sweep")
   scaled_integer(_d120_um ${depth_traverse_120} 3)
   math(EXPR _two_d240 "2 * ${_d240_um}")
   within("2 x depth at 240 mm/min against depth at 120 mm/min (um): the 1/u bound" ${_two_d240} ${_d120_um} 1000000000)
-  # Width with standoff: the model's parabolic profile puts no grain outside the Yanaida radius
-  # R = d1/2 + h tan(2 deg) (d1 = 1.02 mm), so the top width is 2R = 1.15968, 1.22952, 1.29937,
-  # 1.36921, 1.43905 mm at 2-6 mm, up to where the wall's edge falls between nodes: the edge is
-  # the 10 um depth crossing, interpolated, of a wall that the scheme's numerical diffusion
-  # spreads over about two cells. Band: 2R +- two cells (20 um). This checks the model against
-  # its assumed jet, not against the study, whose width grows with pressure where this one does
-  # not (docs/validation/kerf.md).
-  foreach(_row "2;1.13968;1.17968" "3;1.20952;1.24952" "4;1.27937;1.31937" "5;1.34921;1.38921" "6;1.41905;1.45905")
-    list(GET _row 0 _h)
-    list(GET _row 1 _lo)
-    list(GET _row 2 _hi)
-    within("width at ${_h} mm standoff (mm) against 2R" ${width_standoff_${_h}} ${_lo} ${_hi})
+  # Width: the top edge is where the grains of the jet's Gaussian fringe (the bore carried over
+  # the standoff with a spread s = h tan(2 deg) / 2, models/divergent_jet.hpp) have removed the
+  # 10 um edge depth. It grows with standoff at every step (s grows with h), with pressure and
+  # abrasive flow (more energy per unit length reaches the fringe) and falls with traverse speed,
+  # each between the series' ends: the directions of the study (pressure, abrasive flow) and of
+  # experiments (standoff, traverse). The sizes of the pressure and abrasive trends are the known
+  # disagreement of the unit tests (+1 % and +3 % against the study's +17 % and +7 %).
+  foreach(_pair "2;3" "3;4" "4;5" "5;6")
+    list(GET _pair 0 _a)
+    list(GET _pair 1 _b)
+    within("width at ${_b} mm standoff above ${_a} mm (mm)" ${width_standoff_${_b}} ${width_standoff_${_a}} 1e9)
   endforeach()
+  within("width at 360 MPa above 200 MPa (mm)" ${width_pressure_360} ${width_pressure_200} 1e9)
+  within("width at 0.18 kg/min above 0.045 kg/min (mm)" ${width_abrasive_0.18} ${width_abrasive_0.045} 1e9)
+  within("width at 240 mm/min below 80 mm/min (mm)" ${width_traverse_240} 0 ${width_traverse_80})
+  # Depth with standoff: little change (the study's word), the bore's core keeping the grains.
+  # Bound: within 10 % from 2 to 6 mm, 0.9 d(2) <= d(6) <= 1.1 d(2), in micrometres (the cone
+  # that spreads every grain loses 16 %).
+  scaled_integer(_d2_um ${depth_standoff_2} 3)
+  scaled_integer(_d6_um ${depth_standoff_6} 3)
+  math(EXPR _d6_lo "${_d2_um} * 9 / 10")
+  math(EXPR _d6_hi "${_d2_um} * 11 / 10")
+  within("depth at 6 mm standoff against 2 mm (um): within 10 %" ${_d6_um} ${_d6_lo} ${_d6_hi})
 elseif(CASE STREQUAL "jet_speed")
   # Ideal orifice (--Cv 1), rho0 = 998.2 kg/m3, Tait water B = rho0 c0^2 / 7 (c0 = 1480 m/s), n = 7.
   file(READ ${OUT}/summary.json _s)

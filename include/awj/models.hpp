@@ -9,6 +9,7 @@
 #include "models/jet_structure.hpp"
 #include "models/kerf.hpp"
 #include "models/kerf_calibration.hpp"
+#include "models/divergent_jet.hpp"
 #include "models/kerf_case.hpp"
 #include "models/kerf_water.hpp"
 #include "models/nozzle_jet.hpp"

@@ -71,17 +71,23 @@ TEST_SUITE("validation") {
     CHECK(r > 0.25);  // and not the pure-energy ratio 1/4: the sheet's losses saturate it partly
   }
 
-  // Known disagreement (docs/validation/kerf.md): the top width is 2R of the Yanaida radius at
-  // every pressure and abrasive flow (the parabolic profile puts no grain outside R), whereas the
-  // study's grows by 17 % from 200 to 360 MPa. Asserted as what the model does, so that a change
-  // that makes the width respond shows up here and the docs get updated.
-  TEST_CASE("models: known disagreement: kerf top width does not grow with pressure (study +17 %)") {
+  // Known disagreement (docs/validation/kerf.md): the top edge is where the grains in the jet's
+  // Gaussian fringe have removed the edge depth (divergent_jet.hpp), so the width grows with the
+  // energy per unit length, but only logarithmically: the edge lies where the fringe's flux is
+  // about 1e-4 of the axis's, about 4.3 spreads s beyond the bore, and 1.8 times the energy per
+  // kg (200 -> 360 MPa) moves it out by (sqrt(2 ln(1.8e4)) - sqrt(2 ln 1e4)) s = 0.14 s, 7 um a
+  // side at s = 52 um: about +1 %, where the study's width grows by 17 %. Asserted as what the
+  // model does (wider, by less than half the study's growth), so that a mechanism that makes the
+  // width follow the study's shows up here and the docs get updated.
+  TEST_CASE("models: known disagreement: kerf top width grows with pressure far less than the study's (+17 %)") {
     const double w200 = cut(200, 0.12).kerf.top_width_m, w360 = cut(360, 0.12).kerf.top_width_m;
-    CHECK(w360 / w200 == awj::test::rel(1.0).epsilon(0.01));
+    MESSAGE("w(360 MPa) / w(200 MPa) = ", w360 / w200, " (study 1.172)");
+    CHECK(w360 > w200);
+    CHECK(w360 / w200 < 1.08);
   }
 }
 
-TEST_CASE("models: kerf trends: deeper with pressure and abrasive flow and slower traverse and wider with standoff" * doctest::test_suite("validation slow")) {  // 17 cuts: 3 s Release, 5.5 s ASan
+TEST_CASE("models: kerf trends: deeper with pressure and abrasive flow and slower traverse and wider with standoff pressure and abrasive flow and narrower with traverse and the depth little changed by standoff" * doctest::test_suite("validation slow")) {  // 17 cuts: 3 s Release, 5.5 s ASan
   // The Table 2 series on a 20 um grid (the same grid for every run of a series, so the
   // comparison is at fixed discretisation; 20 um is 0.03 mm from 10 um at the base point). The
   // depth trends are scored over predicted points only: the abrasive series without its
@@ -120,4 +126,17 @@ TEST_CASE("models: kerf trends: deeper with pressure and abrasive flow and slowe
     CHECK(w > prev);
     prev = w;
   }
+  // The top width's other trends, the study's directions (wider with pressure and abrasive flow)
+  // and the experiments' (narrower at faster traverse), at the series' ends: the edge moves by
+  // 15-40 um between them, one to four cells, with no noise (the runs are deterministic and the
+  // edge is interpolated between nodes, continuous in the parameters).
+  CHECK(run(360, 0.12, 80, 3).top_width_m > run(200, 0.12, 80, 3).top_width_m);
+  CHECK(run(360, 0.18, 80, 3).top_width_m > run(360, 0.045, 80, 3).top_width_m);
+  CHECK(run(360, 0.18, 240, 3).top_width_m < run(360, 0.18, 80, 3).top_width_m);
+  // The depth changes little with standoff (the study's word): the bore's core keeps the
+  // grains, only the fringe (its share about 0.8 s / a, 16 % at 6 mm) spreads with h. Bound:
+  // 10 % from 2 to 6 mm (the Yanaida cone, spreading all the grains, loses 16 %).
+  const double d2 = run(360, 0.18, 80, 2).max_depth_m, d6 = run(360, 0.18, 80, 6).max_depth_m;
+  MESSAGE("depth 6 mm / 2 mm standoff = ", d6 / d2);
+  CHECK(std::abs(d6 / d2 - 1) < 0.10);
 }
