@@ -30,6 +30,8 @@ int main(int argc, char** argv) try {
                                       "erosion flow stress of the workpiece, Finnie's p = Bitter's eps (calibrated at the base point)", 0.1, 100.0);
   p.erosion = wear::FinnieBitter(flow_GPa * 1e9, flow_GPa * 1e9, 0);
   p.tube_water_as_spray = !args.flag("--filled-bore", "the tube water fills the bore (Schiller-Naumann) instead of the conserving spray");
+  p.grain_interference = !args.flag("--no-interference", "no grain-grain interference in the kerf's water sheet");
+  if (args.flag("--cone", "the Yanaida cone with the parabolic profile instead of the divergent bore jet")) p.jet = models::kerf_jet::yanaida_cone;
   p.kerf_wall_roughness_Ra_m = units::um(args.number("--wall-Ra-um", 5.0, "Ra of the kerf wall for the water sheet's friction", 0.0, 100.0));
   const double cell_um = args.number("--cell-um", 10.0, "height-field node spacing", 1.0, 100.0);
   const std::string out = args.text("--out", "out/kerf", "output folder");

@@ -25,7 +25,8 @@
 // The grains' speed at depth is a policy (SpeedLoss): KerfWaterSheet (kerf_water.hpp: the water
 // sheet running down the front, the kerf case's), LinearSpeedLoss v = v0 - beta d (a retarding
 // force proportional to the grain speed, dv/dd = -beta), ExponentialSpeedLoss v = v0 exp(-d/lambda)
-// (drag quadratic in speed), NoSpeedLoss.
+// (drag quadratic in speed), NoSpeedLoss. A policy with intercepted_fraction(depth_m) (KerfWaterSheet:
+// grain-grain interference) also removes that fraction of the arriving grains from the flux.
 //
 // Numerics: explicit Euler in x_c with the Lax-Friedrichs flux for (1) (Osher & Shu 1991,
 // "High-order essentially nonoscillatory schemes for Hamilton-Jacobi equations", SIAM J. Numer.
@@ -210,9 +211,13 @@ class KerfSection {
       real a_max = 0, r_max = 0;
       for (long j = 0; j < n; ++j) phi_[j] = phi(y_m(static_cast<std::size_t>(j)), tau);
       for (long j = 0; j < n; ++j) {
-        const real f = phi_[j];
+        real f = phi_[j];
         if (f == 0.0) { rate_[j] = 0.0; continue; }
         const long k = j + 1;
+        if constexpr (requires(const S& s, real d) {
+                        { s.intercepted_fraction(d) } -> std::convertible_to<real>;
+                      })
+          f *= 1 - loss_.intercepted_fraction(d_[k]);
         const real qm = (d_[k] - d_[k - 1]) / dy_, qp = (d_[k + 1] - d_[k]) / dy_;
         real vs = v0;
         if constexpr (!std::is_same_v<Ratio, std::nullptr_t>) vs = v0 * speed_ratio(y_m(static_cast<std::size_t>(j)), tau);

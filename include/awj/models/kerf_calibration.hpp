@@ -10,7 +10,8 @@
 //         depth, every width and every drag-back angle is predicted.
 // Model:  run_kerf_case defaults: spray closure in the tube, the kerf water sheet with Ra = 5 um,
 //         wear::FinnieBitter with repeated impacts on the inclined front, the divergent bore jet
-//         (divergent_jet.hpp: the bore with the grains' spread, sigma_theta = tan(2 deg) / 2),
+//         (divergent_jet.hpp: the bore with the grains' spread, sigma_theta = tan(2 deg) / 2), the
+//         sheet's grains intercepting a fraction of those arriving (grain-grain interference),
 //         10 um grid.
 // How:    `kerf_sweep --calibrate` bisects the flow stress until models::run_kerf_case(kerf_process{})
 //         cuts 19.198 mm (1e-5 relative) and prints the value; the test "models: the stored kerf
@@ -22,6 +23,6 @@
 namespace awj::models {
 
 inline constexpr real kerf_calibration_depth_mm = 19.198;  ///< study, base point
-inline constexpr real kerf_calibrated_flow_stress_Pa = 2.8209e9;   ///< Pa, kerf_sweep --calibrate (10 um grid)
+inline constexpr real kerf_calibrated_flow_stress_Pa = 2.66955e9;  ///< Pa, kerf_sweep --calibrate (10 um grid)
 
 }  // namespace awj::models

@@ -10,7 +10,8 @@
 //      grains' spread of directions (a Gaussian fringe beyond the bore), by default; the Yanaida
 //      cone with the parabolic profile as the option                divergent_jet.hpp, jet_structure.hpp
 //   -> the grains' speed at depth in the kerf: the water sheet running down the cutting front,
-//      slowed by wall friction (Haaland) and the grains it carries            kerf_water.hpp
+//      slowed by wall friction (Haaland) and the grains it carries, which intercept a fraction
+//      of the grains arriving (grain-grain interference)                      kerf_water.hpp
 //   -> one traverse over a cross-section height field, the section's history being the steady
 //      cutting front in the jet's frame: grains strike the front at its real angle (both
 //      slopes), Finnie + Bitter erosion with repeated impacts
@@ -78,6 +79,9 @@ struct kerf_process {
   /// fills the bore (Schiller-Naumann drag in a continuum that carries 10-12 times the orifice's
   /// mass flow: faster grains, kept for comparison).
   bool tube_water_as_spray = true;
+  /// true (default): the grains the kerf's water sheet carries intercept a fraction of those
+  /// arriving (grain-grain interference, KerfWaterSheet::intercepted_fraction); false: none.
+  bool grain_interference = true;
   /// Ra of the kerf wall, for the water sheet's friction (kerf_water.hpp; assumed, not fitted).
   real kerf_wall_roughness_Ra_m = units::um(5);
   /// Erosion law of the workpiece: Finnie's p and Bitter's eps = p at the calibrated erosion
@@ -163,7 +167,9 @@ inline KerfWaterSheet kerf_water_of(const kerf_process& p, const tube_flow_input
   w.grain_density_kg_m3 = p.grain_density_kg_m3;
   w.water_density_kg_m3 = t.water_density_kg_m3;
   w.water_viscosity_Pa_s = t.water_viscosity_Pa_s;
-  return KerfWaterSheet(w);
+  KerfWaterSheet sheet(w);
+  sheet.set_interference(p.grain_interference);
+  return sheet;
 }
 
 /// Run the whole chain for one process point with the jet profile `profile` (a JetProfile; one

@@ -24,7 +24,23 @@
 // arrives at about a quarter of its speed at the surface. This is the water film's friction on
 // the kerf walls and the water's momentum, the two losses Hashish's energy picture of the kerf
 // names (M. Hashish, "A model for abrasive-waterjet (AWJ) machining", J. Eng. Mater. Technol. 111
-// (1989) 154-162); grain-grain interference is not modelled.
+// (1989) 154-162).
+//
+// Grain-grain interference (intercepted_fraction): the grains the sheet carries down the front
+// lie between the wall and the grains arriving at it. Per unit area of front the sheet holds
+// n = g / (m_p v) grains (its grain flux per unit width over their speed), and a grain arriving
+// across the sheet meets one of them when its centre passes within d_p of theirs, a cross-section
+// pi d_p^2; with the resident grains placed at random (Poisson) the fraction of arrivals
+// intercepted is
+//   phi(d) = 1 - exp(-n pi d_p^2) = 1 - exp(-6 g / (rho_p d_p v(d)))
+// This is the particle-flux (interference) effect of solid-particle erosion, incoming grains
+// shielded by grains near the surface (G. Andrews, N. Horsfield, "Particle collisions in the
+// vicinity of an eroding surface", J. Phys. D 16 (1983) 525-538; K. Anand, S. K. Hovis, H. Conrad,
+// R. O. Scattergood, "Flux effects in solid particle erosion", Wear 118 (1987) 243-257; both
+// recalled, not checked against their text: the form above is derived here from the geometry).
+// An intercepted grain is taken to remove nothing (its energy shared in a grain-grain collision
+// inside the water; an upper bound of the loss). phi grows with the abrasive flow and with depth,
+// where the grains have slowed and crowd the sheet.
 //
 // The ODE is integrated with classical RK4 on a fixed step (the table's spacing, 20 um by
 // default; the solution is smooth) and tabulated; speed_m_s(v0, d) returns v0 times the
@@ -133,6 +149,14 @@ class KerfWaterSheet {
     }
   }
 
+  /// Fraction of the grains arriving at depth d intercepted by the grains the sheet carries there:
+  /// 1 - exp(-6 g / (rho_p d_p v(d))) (header). KerfSection scales the flux by 1 - phi.
+  real intercepted_fraction(real d) const noexcept {
+    if (!interference_) return 0;
+    return -std::expm1(-6.0 * g_ / (in_.grain_density_kg_m3 * in_.grain_diameter_m * grain_speed_m_s(d)));
+  }
+  /// false: intercepted_fraction is zero (no interference).
+  void set_interference(bool on) noexcept { interference_ = on; }
   /// Grain speed at depth d for a grain that left the surface at v0: v0 v(d) / v(0).
   real speed_m_s(real v0, real d) const noexcept { return v0 * grain_speed_m_s(d) / v_.front(); }
   /// Tabulated grain and water speed at depth d (linear interpolation, the last value beyond).
@@ -163,6 +187,7 @@ class KerfWaterSheet {
 
   kerf_water_inputs in_;
   real q_ = 0, g_ = 0, re_ = 0, ks_ = 0, h_ = 0;
+  bool interference_ = true;
   std::vector<real> U_, v_;
 };
 

@@ -60,8 +60,10 @@ TEST_SUITE("validation") {
 
   // Known disagreement (docs/validation/kerf.md): the study's abrasive series is nearly flat
   // (+7 % depth for 4x the abrasive, d(0.045) / d(0.18) = 0.932); the energy-based depth grows
-  // about as M^0.45 (close to the exponents of experiments and of Zeng & Kim's relation, 0.3-0.5),
-  // so the depth at 0.045 kg/min is about 40 % shallower than the study's. Asserted as what the
+  // about as M^0.42 (close to the exponents of experiments and of Zeng & Kim's relation, 0.3-0.5),
+  // so the depth at 0.045 kg/min is about 40 % shallower than the study's. Grain-grain
+  // interference, modelled (the sheet's grains intercept 3 % of the arrivals at the surface and
+  // 7 % at 19 mm at 0.18 kg/min, a quarter of that at 0.045), flattens it by 2 % only. Asserted as what the
   // model does (the ratio below 0.75, i.e. d(0.045) more than 20 % below the study's with d(0.18)
   // at its calibrated 19.198 mm), so that a change that makes the depth saturate shows up here.
   TEST_CASE("models: known disagreement: kerf depth does not saturate with abrasive flow as the study's does") {
