@@ -258,7 +258,7 @@ TEST_CASE("models: kerf height field converges under grid refinement (first orde
   // explicit Euler). The grids are past the pre-asymptotic one (80/40/20 um gives 1.25: the
   // 80 um grid has 15 nodes across the kerf); in the asymptotic range the kerf walls' edges
   // cross nodes as the grid halves, so the error's first-order coefficient changes from grid to
-  // grid and the local order sits a little under 1 (0.83 on 40/20/10, 0.86 on 20/10/5;
+  // grid and the local order sits near 1 (1.14 on 40/20/10, 0.99 on 20/10/5 with the divergent bore jet;
   // docs/validation/kerf.md). Band 0.5-1.5: an order outside it is not the scheme's (a
   // non-converging part below, a cancellation of errors above).
   const double order = std::log2(std::abs(depth[0] - depth[1]) / std::abs(depth[1] - depth[2]));
