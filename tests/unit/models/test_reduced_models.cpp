@@ -255,7 +255,7 @@ TEST_CASE("models: kerf height field converges under grid refinement (first orde
     width[k] = r.kerf.top_width_m;
   }
   // Observed order log2(|d20 - d10| / |d10 - d5|). The scheme is first order (Lax-Friedrichs,
-  // explicit Euler). The grids are past the pre-asymptotic one (80/40/20 um gives 1.25: the
+  // explicit Euler). The grids are past the pre-asymptotic one (80/40/20 um gives 1.35: the
   // 80 um grid has 15 nodes across the kerf); in the asymptotic range the kerf walls' edges
   // cross nodes as the grid halves, so the error's first-order coefficient changes from grid to
   // grid and the local order sits near 1 (1.14 on 40/20/10, 0.99 on 20/10/5 with the divergent bore jet;
