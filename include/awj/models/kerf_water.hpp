@@ -20,8 +20,8 @@
 // zone of abrasive-waterjet cuts in steel (reported values run from about 3 to 7 um); it is an
 // assumed value, not fitted. With constant c_f and no grains the sheet slows as
 //   U(s) = U0 / (1 + s / l),   l = 2 q / (rho c_f U0)                  (decay_length_m())
-// about 6 mm for the reference study's base point, so a grain landing 19 mm down the front
-// arrives at about a quarter of its speed at the surface. This is the water film's friction on
+// about 3.4 mm for the reference study's base point (the kerf example's summary.json), so a
+// grain landing 19 mm down the front arrives at a fraction of its speed at the surface. This is the water film's friction on
 // the kerf walls and the water's momentum, the two losses Hashish's energy picture of the kerf
 // names (M. Hashish, "A model for abrasive-waterjet (AWJ) machining", J. Eng. Mater. Technol. 111
 // (1989) 154-162).
