@@ -1,6 +1,7 @@
 // examples/kerf: one cut with the reduced kerf model (jet speed -> grain acceleration ODE ->
-// Yanaida spreading -> the kerf's water sheet -> the steady cutting front, repeated impacts per
-// grain at the front's real angle).
+// the jet at the workpiece, the divergent bore by default (--cone: the Yanaida cone) -> the
+// kerf's water sheet with grain-grain interference (--no-interference: none) -> the steady
+// cutting front, repeated impacts per grain at the front's real angle).
 //   kerf --pressure-MPa 360 --standoff-mm 3 --traverse-mm-min 80 --abrasive-kg-min 0.18 --out out/kerf
 // --single-impact runs the one-impact-per-grain model for comparison (the calibrated flow stress
 // belongs to the repeated-impact model; --flow-stress-GPa sets another).
