@@ -34,10 +34,10 @@
 // intercepted is
 //   phi(d) = 1 - exp(-n pi d_p^2) = 1 - exp(-6 g / (rho_p d_p v(d)))
 // This is the particle-flux (interference) effect of solid-particle erosion, incoming grains
-// shielded by grains near the surface (G. Andrews, N. Horsfield, "Particle collisions in the
-// vicinity of an eroding surface", J. Phys. D 16 (1983) 525-538; K. Anand, S. K. Hovis, H. Conrad,
-// R. O. Scattergood, "Flux effects in solid particle erosion", Wear 118 (1987) 243-257; both
-// recalled, not checked against their text: the form above is derived here from the geometry).
+// shielded by grains near the surface (D. R. Andrews, N. Horsfield, "Particle collisions in the
+// vicinity of an eroding surface", J. Phys. D 16 (1983) 525-538: the collision frequency in
+// sand-blast photographs follows a flux theory, and at low flux collisions do not reduce the
+// number of particles that strike the target; the form above is derived here from the geometry).
 // An intercepted grain is taken to remove nothing (its energy shared in a grain-grain collision
 // inside the water; an upper bound of the loss). phi grows with the abrasive flow and with depth,
 // where the grains have slowed and crowd the sheet.
