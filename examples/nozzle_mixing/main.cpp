@@ -118,6 +118,10 @@ int main(int argc, char** argv) try {
   c.wall_radius_mm = args.number("--two-way-radius-mm", 1.0, "two-way: radius of the SPH domain (cone walls inside it, water beyond it removed); 0: the chamber's", 0.0, 50.0);
   c.sph_skin = args.number("--two-way-skin", 0.3, "two-way: Verlet skin of the SPH neighbour lists, as a fraction of the kernel support (0: rebuilt every step)", 0.0, 1.0);
   c.inflow_mm = args.number("--two-way-inflow-mm", 5.0, "two-way: where the SPH water enters, mm from the orifice entrance (at most the chamber roof at 1 mm: the roof)", 0.0, 14.0);
+  c.two_way_mist = args.text("--two-way-mist", "on",
+                              "two-way: the window's jet as an SPH core and a mist of droplet parcels carrying the one-way Gaussian spray's water outside the orifice radius, which push grains by droplet impaction both ways (coupling::SprayEdge); off: the whole jet SPH water",
+                              {"on", "off"}) == "on";
+  c.mist_parcels_per_us = args.number("--mist-parcels-per-us", 1000.0, "two-way, --two-way-mist on: droplet parcels emitted per us (their mass: the mist's mass flow over the rate)", 1.0, 1e6);
   c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at 30 m/s (at the junction unless --inject-at says otherwise), 400 us");
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.out = args.text("--out", "out/nozzle_mixing", "output folder");

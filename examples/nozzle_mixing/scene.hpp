@@ -61,6 +61,8 @@ struct nozzle_case {
   std::string two_way_walls = "cone-tube";
   double wall_radius_mm = 1.0;            ///< SPH domain radius (0: the chamber's)
   double sph_skin = 0.3, inflow_mm = 5.0;  ///< Verlet skin of the SPH lists; SPH inflow plane (mm from the orifice entrance)
+  bool two_way_mist = true;                ///< the window's jet: an SPH core and a mist of droplet parcels (coupling::SprayEdge); false: all SPH
+  double mist_parcels_per_us = 1000;       ///< the mist's parcels emitted per us
   // checkpoint / restart (docs/reliability.md): checkpoints go to <out>/checkpoint-<step>.ckpt
   long long checkpoint_every = 0, stop_after_steps = 0;
   std::string restart;
@@ -890,6 +892,8 @@ inline std::string run_nozzle_case(const nozzle_case& c) {
     o.wall_radius_mm = c.wall_radius_mm;
     o.skin = c.sph_skin;
     o.inflow_mm = c.inflow_mm;
+    o.mist = c.two_way_mist;
+    o.mist_parcels_per_us = c.mist_parcels_per_us;
     line = with_contact_laws(c, [&](const auto& gg, const auto& gw) {
       if (c.two_way_coupling == "penalty") return run_two_way(c, o, gg, gw, coupling::SphDemPenalty{}, nz, j, ode, s, profile);
       return run_two_way(c, o, gg, gw, coupling::SphDemDrag<coupling::SchillerNaumann1933>{}, nz, j, ode, s, profile);

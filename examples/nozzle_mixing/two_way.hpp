@@ -22,6 +22,7 @@
 #pragma once
 #include <awj/coupling/sph_dem_drag.hpp>
 #include <awj/coupling/sph_dem_penalty.hpp>
+#include <awj/coupling/spray_edge.hpp>
 #include <awj/sph.hpp>
 
 namespace nozzle_detail {
@@ -32,13 +33,15 @@ using Water = sph::Solver<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagros
 struct water_source {
   const coupling::NozzleJetField* field = nullptr;
   const Water* water = nullptr;
+  const coupling::SprayEdge* mist = nullptr;  ///< the window's mist (phase B, --two-way-mist on)
 };
 /// "In the water": the Shepard sum sum_j V_j W_j of the SPH water at x is at least 1/2 (the point
 /// is at least half inside the water), or a water particle is in contact reach of a grain centred
 /// at x (within contact_reach_m: the largest grain radius plus the penalty's dx/2; a resolved grain
 /// pushes the water out of its own volume, so the Shepard sum at its centre stays small however
 /// deep in the jet it is), or the prescribed field's water holds the grain's centre (its surface
-/// with --surface-drag on: the same rule as the one-way rung's).
+/// with --surface-drag on: the same rule as the one-way rung's), or in the window a mist parcel is
+/// within the grain's radius of x (coupling::SprayEdge::touches: the parcels the grain sweeps).
 struct in_water_test {
   const water_source* src;
   real contact_reach_m = 0;
@@ -58,7 +61,7 @@ struct in_water_test {
       sw += m[j] / rho[j] * K.W(std::sqrt(r2), h);
       touch = touch || r2 < reach2;
     });
-    return touch || sw >= 0.5;
+    return touch || sw >= 0.5 || (src->mist && src->mist->touches(x, radius_m));
   }
 };
 /// The stages of the run, as tags of coupling::FirstWaterMarker: the water a grain met first.
@@ -163,6 +166,8 @@ struct two_way_options {
   int substeps = 4;
   double inflow_mm = 5.0;  ///< axial position of the SPH inflow plane (from the orifice entrance); at most the roof's: the roof
   double skin = 0.3;  ///< Verlet skin of the SPH lists, fraction of the support (sph::solver_options::neighbour_skin)
+  bool mist = true;   ///< the jet's spray edge as droplet parcels (coupling::SprayEdge) around a thinner SPH core
+  double mist_parcels_per_us = 1000;
 };
 
 /// Phases A-B-C (header). Fills the summary fields shared with the other rungs and returns the
@@ -232,11 +237,13 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
   // breakage (--breakage) in all three phases, before the tracker (it sees a step's wall impacts
   // before the tracker takes them); a fragment takes its parent's class and first-water record
   auto bmodel = garnet_breakage(c);
-  auto heirs = [](auto& sm, const dem::breakage_event& e) {
+  coupling::SprayEdge* mist_ptr = nullptr;  // the window's mist, once it exists (its first contacts)
+  auto heirs = [&mist_ptr](auto& sm, const dem::breakage_event& e) {
     for (std::int32_t k = 0; k < e.fragments; ++k) {
       const auto f = e.first_fragment_id + static_cast<awj::id_t>(k);
       sm.template coupling<Tracker>().adopt(f, e.parent_id);
       sm.template coupling<Marker>().adopt(f, e.parent_id);
+      if (mist_ptr) mist_ptr->adopt(f, e.parent_id);
     }
   };
   using Breakage = coupling::GrainBreakage<breakage_model, decltype(heirs)>;
@@ -267,12 +274,31 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
   // carrying tension (without the floor the first run broke the 0.8 rho0 band at 54 us).
   Water water({}, eos::Tait(998.2, 1480, 7, -1.0e5), sph::MolteniColagrossi2009(0.1), st);
   const double z_w = nz.z_tube_start_m + o.window_mm * 1e-3;
-  const double r_jet = np.orifice_diameter_m / 2, dx = st.dx_m;
+  const double dx = st.dx_m;
   const int layers = static_cast<int>(std::ceil(water.support_radius_m() / dx - 1e-9));
+  // the jet's spray edge (--two-way-mist on, coupling::SprayEdge): at the inflow plane the one-way
+  // rung's Gaussian spray holds a share exp(-r_o^2 / b^2) of the jet's mass flow outside the
+  // orifice radius r_o; that share enters as droplet parcels, the rest as the SPH core, a solid
+  // column of the radius that carries it at the jet speed
+  coupling::spray_edge_options mo;
+  mo.z_inflow_m = z_in;
+  mo.z_end_m = nz.z_tube_start_m + o.window_mm * 1e-3;
+  mo.z_orifice_exit_m = nz.z_chamber_top_m;
+  mo.orifice_radius_m = np.orifice_diameter_m / 2;
+  mo.core_radius_m = np.orifice_diameter_m / 2;
+  mo.jet_speed_m_s = j.speed_m_s;
+  mo.spreading_half_angle_rad = field.options().spreading_half_angle_rad;
+  mo.water_density_kg_m3 = field.options().water_density_kg_m3;
+  mo.parcels_per_s = o.mist_parcels_per_us * 1e6;
+  const double m_w = field.water_mass_flow_kg_s();
+  const coupling::inflow_split inflow = coupling::split_inflow(mo, m_w);
+  const double r_jet = o.mist ? inflow.core_inlet_radius_m : np.orifice_diameter_m / 2;
   // inflow: the emission disc sits `layers` spacings up the orifice, so the water becomes fluid at
   // the orifice exit (the chamber roof), moving at the jet speed
   sph::CircularInlet<3> in(vec3(0, 0, z_in - layers * dx), vec3(0, 0, 1), r_jet, j.speed_m_s);
   water.add_inlet(in);
+  // the mist carries the rest of m_w: the core's mass flow is its lattice's, not pi r^2 exactly
+  mo.mist_mass_flow_kg_s = o.mist ? std::max(0.0, m_w - water.inlet_mass_flow_kg_s()) : 0.0;
   // initial state: the one-way field's free jet, a column of the orifice diameter at the jet speed
   // on the inlet's lattice (so the emitted particles continue it), without the particles a grain
   // present now would overlap on the penalty (closer than its radius + dx/2: after a long spin-up
@@ -338,6 +364,17 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
   sph::OutflowBox<3> ob{vec3(-r_dom, -r_dom, z_in - (layers + 2) * dx), vec3(r_dom, r_dom, z_w)};
   ob.max_radius_m = r_dom;
   water.set_outflow(ob);
+  // the mist's parcels: removed past the window's end, beyond the SPH domain's radius and on the
+  // chamber's cone and tube wall (the nozzle's own surface of revolution); the window opens on the
+  // steady mist (prefill over the window's length at the jet speed)
+  mo.domain_radius_m = r_dom;
+  {
+    const double tan_half = std::tan(np.cone_angle_rad / 2);
+    mo.wall_profile = {{R_ch, nz.z_tube_start_m - (R_ch - r_tube) / tan_half}, {r_tube, nz.z_tube_start_m}, {r_tube, z_w + 1e-3}};
+  }
+  coupling::SprayEdge mist(mo);
+  mist.set_max_grain_radius_m(0.5 * io.sizes.max_diameter_m);
+  mist.prefill((z_w - z_in) / j.speed_m_s);
 
   // water sampling over the second half of the window: axial speed in 1 mm bins, and in the last
   // mm before the window's end
@@ -414,10 +451,11 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
   // current then (the symplectic step indexes the particles after its drift and in/outflow, and
   // nothing moves the water between steps), so the marker needs no extra rebuild
   simA.template coupling<Marker>().begin_stage(stage_window, 0, true);
-  Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange),
+  Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange), std::move(mist),
                   std::move(simA.template coupling<Breakage>()), std::move(simA.template coupling<Marker>()), std::move(simA.template coupling<Tracker>()),
                   above_inflow_watch{z_in, r_jet + contact_reach, {}, 0}, tube_beyond_window{&field, z_w, {}});
   ws.water = &simB.sph();
+  ws.mist = mist_ptr = &simB.template coupling<coupling::SprayEdge>();
   simB.sph().update_search();
   const double water_interval = t_b / std::max(4, c.frames);
   long long b_calls = 0;
@@ -431,7 +469,9 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
   steps_total += simB.steps();
   t_off += simB.time_s();
   ws.water = nullptr;
+  ws.mist = nullptr;
   const auto& wB = simB.sph();
+  const auto& mistB = simB.template coupling<coupling::SprayEdge>();
 
   // ---- C: one-way tail, no feed
   auto gC = std::move(simB.dem());
@@ -572,6 +612,35 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
     for (int k = 0; k < static_cast<int>(sph::phase::count); ++k) ph.set(sph::phase_name(static_cast<sph::phase>(k)), pt.cpu_s[static_cast<std::size_t>(k)]);
     tw.set("sph_phase_cpu_s", ph);
   }
+  {
+    // the jet's spray edge: the inflow's split, the mist's mass balance, and the two-way grains by
+    // the part of the SPH jet they met first (the mist: the grain swept a parcel no later than the
+    // marker saw it wet; else the SPH core), their exits beside the one-way rung's
+    io::json_object me;
+    const auto mb = mistB.balance();
+    me.set("enabled", o.mist).set("jet_mass_flow_kg_s", m_w).set("mist_share_of_gaussian", inflow.mist_share);
+    me.set("sph_core_inlet_radius_mm", units::to_mm(r_jet)).set("sph_core_mass_flow_kg_s", wB.inlet_mass_flow_kg_s());
+    me.set("mist_mass_flow_kg_s", mo.mist_mass_flow_kg_s).set("parcel_mass_kg", mistB.parcel_mass_kg()).set("parcels_present_at_end", static_cast<long long>(mistB.size()));
+    me.set("parcels_swept_by_grains", mistB.swept_total());
+    io::json_object mbj;
+    mbj.set("emitted_kg", mb.emitted_kg).set("present_kg", mb.present_kg).set("left_window_end_kg", mb.left_end_kg).set("left_domain_radius_kg", mb.left_radius_kg);
+    mbj.set("on_wall_kg", mb.on_wall_kg).set("deposited_on_grains_kg", mb.deposited_on_grains_kg).set("balance_error_kg", mb.error_kg());
+    me.set("mist_mass_balance", mbj);
+    tw.set("spray_edge", me);
+    split core_exits, mist_exits;
+    for (const auto& e : tw_exits.exits) {
+      const double tm = mistB.first_contact_s(e.id);
+      const bool by_mist = std::isfinite(tm) && tm < marker.record(e.id).t_s;
+      (by_mist ? mist_exits : core_exits).add(e);
+    }
+    tw.set("sph_first_exits", static_cast<long long>(tw_exits.all.size()));
+    tw.set("sph_first_exits_mist", static_cast<long long>(mist_exits.all.size())).set("sph_first_exits_core", static_cast<long long>(core_exits.all.size()));
+    io::json_object side;
+    side.set("two_way_sph_first", tw_exits.json()).set("two_way_mist_first", mist_exits.json()).set("two_way_core_first", core_exits.json());
+    side.set("one_way_spinup_first", by_first[static_cast<int>(first_water::one_way_spinup)].json());
+    side.set("one_way_tail_first", by_first[static_cast<int>(first_water::one_way_tail)].json());
+    tw.set("exit_speed_two_way_beside_one_way_m_s", side);
+  }
   s.set("two_way", tw);
   const auto [wp, wmean] = wear_profiles(wear, static_cast<int>(tracker.bins()), nz.z_exit_m);
   // axial profile: SPH water in the window (time mean of the second half), the one-way tube beyond
@@ -618,7 +687,7 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
     fw.save(out / "first_water.csv");
   }
   const auto& ow = by_first[static_cast<int>(first_water::one_way_spinup)];
-  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um): " + std::to_string(sa.n) +
+  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um, mist " + (o.mist ? "on" : "off") + "): " + std::to_string(sa.n) +
          " two-way grains (first water the SPH window's) left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + " of " +
          std::to_string(sa_a.n) + ", class b " + num_text(sa_b.mean) + " of " + std::to_string(sa_b.n) + "), ratio to the water " +
          num_text(sa.mean / water_exit) + "; " + std::to_string(ow.all.size()) + " one-way-first grains at " + num_text(describe(ow.all).mean) + "; window water " +
