@@ -9,3 +9,4 @@
 #include "coupling/sph_dem_drag.hpp"
 #include "coupling/sph_dem_penalty.hpp"
 #include "coupling/sph_fem_penalty.hpp"
+#include "coupling/spray_edge.hpp"

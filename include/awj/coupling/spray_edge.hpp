@@ -41,8 +41,10 @@
 //   stream is not modelled: at the mist's edge, alpha rho_w falls below the air's 1.2 kg/m^3, so
 //   air moving toward the jet would bring grains in sooner; the window leaves it out).
 // The coupling adds to the DEM's external force (place it after the SPH-DEM exchange, which
-// writes it). Serial loops (few grains meet the mist per step), deterministic, no allocation per
-// particle in the step beyond the parcel arrays' growth.
+// writes it). The parcels are indexed by a serial counting sort into cells of the largest grain
+// radius over their bounding box (no thread team per step: the window's SPH step is a few ns of
+// simulated time, and a parallel region per step for some 1e4 parcels costs more than it saves);
+// deterministic, no allocation in the step once the arrays have grown.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -56,7 +58,6 @@
 #include "../core/soa.hpp"
 #include "../core/types.hpp"
 #include "../core/units.hpp"
-#include "../neighbour/cell_list.hpp"
 
 namespace awj::coupling {
 
@@ -192,7 +193,7 @@ class SprayEdge {
       if (!(rg[i] <= reach_)) continue;  // (index() covers the largest grain seen; see below)
       vec3 J = vec3::Zero();
       const real R2 = rg[i] * rg[i];
-      grid_.for_each_neighbour_of_point(xg[i], rg[i], [&](index_t j, const vec3&, real r2) {
+      near(xg[i], [&](std::size_t j, real r2) {
         if (dead_[j] || !(r2 < R2)) return;
         dead_[j] = 1;
         J += m_[j] * (v_[j] - vg[i]);
@@ -216,7 +217,7 @@ class SprayEdge {
     if (x_.empty() || !(radius_m <= reach_)) return false;
     bool hit = false;
     const real R2 = radius_m * radius_m;
-    grid_.for_each_neighbour_of_point(x, radius_m, [&](index_t, const vec3&, real r2) { hit = hit || r2 < R2; });
+    near(x, [&](std::size_t, real r2) { hit = hit || r2 < R2; });
     return hit;
   }
   /// Sets the largest grain radius the index must cover (default 0.5 mm).
@@ -322,8 +323,51 @@ class SprayEdge {
     }
     x_.resize(n), v_.resize(n), m_.resize(n), dead_.resize(n);
   }
+  /// Counting sort of the parcels into cells of size >= reach_ over their bounding box (at most
+  /// about 4 cells per parcel: the cell grows for a sparse spread-out mist).
   void index() {
-    if (!x_.empty()) grid_.build(std::span<const vec3>(x_), reach_);
+    const std::size_t n = x_.size();
+    if (!n) return;
+    lo_ = hi_ = x_[0];
+    for (const vec3& q : x_) lo_ = lo_.cwiseMin(q), hi_ = hi_.cwiseMax(q);
+    cell_ = reach_;
+    for (;;) {
+      for (int a = 0; a < 3; ++a) dims_[a] = static_cast<long>((hi_[a] - lo_[a]) / cell_) + 1;
+      if (static_cast<double>(dims_[0]) * static_cast<double>(dims_[1]) * static_cast<double>(dims_[2]) <= 4.0 * static_cast<double>(n) + 4096) break;
+      cell_ *= 1.5;
+    }
+    const auto nc = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+    start_.assign(nc + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) ++start_[(cell_of_[k] = cell_index(x_[k])) + 1];
+    for (std::size_t c = 0; c < nc; ++c) start_[c + 1] += start_[c];
+    order_.resize(n);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order_[fill_[cell_of_[k]]++] = k;
+  }
+  std::size_t cell_index(const vec3& q) const noexcept {
+    long c[3];
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<long>((q[a] - lo_[a]) / cell_), 0L, dims_[a] - 1);
+    return static_cast<std::size_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+  }
+  /// f(parcel, r^2) for the parcels in the 27 cells about q (every parcel within reach_ of q).
+  template <class F>
+  void near(const vec3& q, F&& f) const {
+    long c[3];
+    for (int a = 0; a < 3; ++a) {
+      const real u = (q[a] - lo_[a]) / cell_;
+      if (!(u > -1 && u < static_cast<real>(dims_[a]) + 1)) return;  // away from every parcel
+      c[a] = static_cast<long>(std::floor(u));
+    }
+    for (long k = std::max(0L, c[2] - 1); k <= std::min(dims_[2] - 1, c[2] + 1); ++k)
+      for (long j = std::max(0L, c[1] - 1); j <= std::min(dims_[1] - 1, c[1] + 1); ++j)
+        for (long i = std::max(0L, c[0] - 1); i <= std::min(dims_[0] - 1, c[0] + 1); ++i) {
+          const auto cc = static_cast<std::size_t>((k * dims_[1] + j) * dims_[0] + i);
+          for (std::size_t s = start_[cc]; s < start_[cc + 1]; ++s) {
+            const std::size_t p = order_[s];
+            f(p, (x_[p] - q).squaredNorm());
+          }
+        }
   }
 
   spray_edge_options p_;
@@ -332,7 +376,10 @@ class SprayEdge {
   std::vector<vec3> x_, v_;
   std::vector<real> m_;
   std::vector<std::uint8_t> dead_;
-  neighbour::CellList<3> grid_;
+  vec3 lo_ = vec3::Zero(), hi_ = vec3::Zero();
+  real cell_ = 1;
+  long dims_[3] = {1, 1, 1};
+  std::vector<std::size_t> start_, fill_, cell_of_, order_;
   spray_edge_balance balance_;
   vec3 impulse_grains_ = vec3::Zero(), momentum_shed_ = vec3::Zero();
   std::size_t swept_now_ = 0;

@@ -5,7 +5,8 @@
 // whose message names the parameter, the value and the valid range.
 //
 // The table reaches all 52 validation sites of include/awj/coupling/ outside grain_sizes.hpp (whose
-// one site tests/unit/dem/test_breakage.cpp reaches). Some of them are also
+// one site tests/unit/dem/test_breakage.cpp reaches) and spray_edge.hpp (whose 18 sites
+// tests/unit/coupling/test_spray_edge.cpp reaches). Some of them are also
 // checked, by parameter name only, next to the behaviour they guard in the other coupling tests.
 #include <doctest/doctest.h>
 
