@@ -9,7 +9,7 @@
 //   one-way : DEM grains injected through the side inlet into a prescribed water jet (drag,
 //             walls of the nozzle mesh, Finnie wear of every wall impact)
 //   two-way : SPH water + DEM grains coupled both ways in a window (chamber to 3 mm into the
-//             tube, 250 us) between a one-way spin-up and a one-way tail (two_way.hpp)
+//             tube, 300 us) between a one-way spin-up and a one-way tail (two_way.hpp)
 // The DEM rungs' grains break on their wall impacts (--breakage, dem::BreakageModel with assumed
 // garnet constants); summary.json gives the feed's and the exits' sizes and the broken share.
 // Outputs in --out: summary.json, axial_profile.csv, trajectories.csv, grains_*.vtu + grains.pvd,
@@ -106,10 +106,10 @@ int main(int argc, char** argv) try {
   // 700 us: from about 700 us on, grains reach the jet at a steady rate (10-14 per 100 us in the
   // one-way spin-up, docs/validation/two-way-window.md), so the window opens on a steady grain stream
   c.spinup_us = args.number("--spinup-us", 700.0, "two-way: one-way spin-up before the SPH window (the grain stream reaches the jet)", 0.0, 1e5);
-  // 250 us: the window that keeps the default run inside the 10-minute budget (CPU time per us of
-  // window with grains in the jet measured in docs/validation/two-way-window.md: 350 us took
-  // 687 s of CPU in all)
-  c.two_way_us = args.number("--two-way-us", 250.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
+  // 300 us: a window whose grains wetted by the SPH jet's core or mist and carried into the tube
+  // inside it give the two-way exit statistics (two_way.sph_first_exits), inside the 15-minute
+  // budget on two cores (docs/validation/two-way-window.md)
+  c.two_way_us = args.number("--two-way-us", 300.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 800.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
   c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});

@@ -56,7 +56,7 @@ struct nozzle_case {
   bool plots = true;  ///< axial_profile.png beside axial_profile.csv (scripts/plot_nozzle_mixing.py)
   std::string out = "out/nozzle_mixing";
   // two-way rung (two_way.hpp)
-  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 800;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 300, tail_us = 800;
   std::string two_way_coupling = "penalty";
   std::string two_way_walls = "cone-tube";
   double wall_radius_mm = 1.0;            ///< SPH domain radius (0: the chamber's)

@@ -159,7 +159,7 @@ double smallest_grain_dt(const dem::injector_options& io, double jet_speed_m_s, 
 }
 
 struct two_way_options {
-  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 250, tail_us = 800;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 300, tail_us = 800;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
   double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (walls on the window's tube only), "none"

@@ -157,6 +157,7 @@ class SprayEdge {
       x_[k] = vec3(x_[k].x() + v_[k].x() * age, x_[k].y() + v_[k].y() * age, x_[k].z());
     }
     remove_out();
+    index();
   }
 
   /// The coupling's step: move the parcels by dt, emit the inflow's parcels of this step, remove
@@ -353,6 +354,7 @@ class SprayEdge {
   /// f(parcel, r^2) for the parcels in the 27 cells about q (every parcel within reach_ of q).
   template <class F>
   void near(const vec3& q, F&& f) const {
+    if (order_.size() != x_.size() || x_.empty()) return;  // parcels added since the last index() are not seen until the next
     long c[3];
     for (int a = 0; a < 3; ++a) {
       const real u = (q[a] - lo_[a]) / cell_;

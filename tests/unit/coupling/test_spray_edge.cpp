@@ -27,7 +27,7 @@ spray_edge_options free_mist() {
 }
 }  // namespace
 
-TEST_CASE("coupling: spray edge - a grain at rest in a uniform 600 m/s mist follows the droplet-impaction ODE") {
+TEST_CASE("coupling: spray edge - a grain at rest in a uniform 600 m/s mist follows the droplet-impaction ODE" * doctest::test_suite("validation")) {
   // A 180 um garnet grain at rest in a mist of volume fraction alpha = 0.1 moving at U = 600 m/s
   // along z. DropletImpaction: m dv/dt = alpha rho (pi R^2) (U - v)^2, so
   //   v(t) = U - U / (1 + k U t),  k = alpha rho pi R^2 / m.
@@ -105,7 +105,7 @@ TEST_CASE("coupling: spray edge - the impulse on grains is minus the change of t
   CHECK((after - before).norm() <= 1e-13 * before.norm());
 }
 
-TEST_CASE("coupling: spray edge - the mist carries the one-way Gaussian spray's water outside the core at every height") {
+TEST_CASE("coupling: spray edge - the mist carries the one-way Gaussian spray's water outside the core at every height" * doctest::test_suite("validation")) {
   // The inflow's split: the share of the one-way field's mass flow outside the core radius at the
   // inflow plane, integrated from NozzleJetField's own spray fraction (alpha(r) rho U 2 pi r dr,
   // midpoint rule on 4000 rings to 6 b, error below 1e-6, plus the 1e-4 of the flow the field
