@@ -628,12 +628,15 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
     me.set("mist_mass_balance", mbj);
     tw.set("spray_edge", me);
     split core_exits, mist_exits;
+    long long injected_exits = 0;  // of the two-way exits, those of injected grains (the rest are their fragments)
     for (const auto& e : tw_exits.exits) {
+      injected_exits += breakage.is_fragment(e.id) ? 0 : 1;
       const double tm = mistB.first_contact_s(e.id);
       const bool by_mist = std::isfinite(tm) && tm < marker.record(e.id).t_s;
       (by_mist ? mist_exits : core_exits).add(e);
     }
     tw.set("sph_first_exits", static_cast<long long>(tw_exits.all.size()));
+    tw.set("sph_first_exits_of_injected_grains", injected_exits).set("sph_first_exits_of_fragments", static_cast<long long>(tw_exits.all.size()) - injected_exits);
     tw.set("sph_first_exits_mist", static_cast<long long>(mist_exits.all.size())).set("sph_first_exits_core", static_cast<long long>(core_exits.all.size()));
     io::json_object side;
     side.set("two_way_sph_first", tw_exits.json()).set("two_way_mist_first", mist_exits.json()).set("two_way_core_first", core_exits.json());

@@ -171,7 +171,7 @@ class SprayEdge {
     const auto vg = g.template span<awj::field::velocity<3>>();
     const auto rg = g.template span<awj::field::radius>();
     const auto id = g.template span<awj::field::id>();
-    sweep(xg, vg, rg, id, dem.external_force(), dt, dem.time_s());
+    sweep(xg, vg, rg, id, dem.external_force(), dt, sim.time_s());
   }
 
   /// Moves, emits, removes and indexes (the step's first half, without grains).
@@ -183,7 +183,8 @@ class SprayEdge {
   }
   /// The impaction of the grains (x, v, radius, id) on the indexed parcels over a step dt: adds the
   /// impulse over dt to f_ext, removes the swept parcels (after the step's queries: touches() still
-  /// sees them). t_s: the time, recorded at a grain's first sweep (first_contact_s).
+  /// sees them). t_s: the time, recorded at a grain's first sweep (first_contact_s; the coupling
+  /// passes the Simulation's clock, the clock of coupling::FirstWaterMarker's stage times).
   void sweep(std::span<const vec3> xg, std::span<const vec3> vg, std::span<const real> rg, std::span<const id_t> id, std::span<vec3> fext, real dt,
              real t_s) {
     require_positive("dt", dt);
