@@ -81,7 +81,7 @@ TEST_CASE("coupling: spray edge - a grain at rest in a uniform 600 m/s mist foll
   CHECK(std::abs(b.error_kg()) <= 1e-12 * b.emitted_kg);
 }
 
-TEST_CASE("coupling: spray edge - the impulse on grains is minus the change of the mist's and the shed water's momentum") {
+TEST_CASE("coupling: spray edge - the impulse on grains is minus the change of the mist's and the shed water's momentum" * doctest::test_suite("validation")) {
   // Three grains of different sizes and velocities among parcels of random velocities: one sweep.
   SprayEdge mist(free_mist());
   mist.set_max_grain_radius_m(120e-6);
