@@ -631,8 +631,13 @@ std::string run_two_way(const nozzle_case& c, const two_way_options& o, const La
     long long injected_exits = 0;  // of the two-way exits, those of injected grains (the rest are their fragments)
     for (const auto& e : tw_exits.exits) {
       injected_exits += breakage.is_fragment(e.id) ? 0 : 1;
+      // The marker tests the water after a step and books the step's start time; the mist sweeps
+      // a grain in the next step's before_step and books that step's start, one step later, for
+      // a grain whose first water was a parcel (the parcels also move between the two, so a few
+      // steps are allowed: 3 window steps, about 20 ns, in which a grain at the feed's speed
+      // moves 0.2 um). A grain first swept later than that met the core (or its contact reach).
       const double tm = mistB.first_contact_s(e.id);
-      const bool by_mist = std::isfinite(tm) && tm < marker.record(e.id).t_s;
+      const bool by_mist = std::isfinite(tm) && tm <= static_cast<double>(marker.record(e.id).t_s) + 3 * simB.last_dt_s();
       (by_mist ? mist_exits : core_exits).add(e);
     }
     tw.set("sph_first_exits", static_cast<long long>(tw_exits.all.size()));
