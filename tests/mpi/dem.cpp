@@ -20,6 +20,8 @@
 #include <awj/dem.hpp>
 #include <awj/mpi/dem.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -34,26 +36,12 @@
 #include <unistd.h>
 
 using namespace awj;
+using namespace awj_mpi_test;
 using Decomposition = mpi::DemDecomposition<dem::HertzMindlin>;
 using Solver = dem::Solver<dem::HertzMindlin>;
 
 namespace {
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
 
-struct lcg {  // 64-bit LCG (Knuth's MMIX constants), top 53 bits: the same numbers on every rank
-  std::uint64_t s;
-  double operator()() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 const dem::elastic_material garnet_soft{1e7, 0.3};
 constexpr double spacing = 1.05e-3;
@@ -102,7 +90,6 @@ void fill_gas(Solver& s) {
         s.add_grain(spacing * vec3(i + 0.5, j + 0.5, k + 0.5), vec3(u() - 0.5, u() - 0.5, u() - 0.5), 0.45e-3 + 0.05e-3 * u(), 4000);
 }
 
-bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
 
 // rank 0: the distributed states against the serial solver's, grain by grain
 void compare(const std::vector<Decomposition::grain_state>& got, Solver& serial, const std::string& what) {

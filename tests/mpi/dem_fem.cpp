@@ -25,6 +25,8 @@
 #include <awj/mpi/dem_fem.hpp>
 #include <awj/simulation.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +36,7 @@
 #include <vector>
 
 using namespace awj;
+using namespace awj_mpi_test;
 
 namespace {
 using Law = dem::HertzMindlin;
@@ -46,21 +49,6 @@ using FemD = mpi::FemDecomposition<Model, eos::LinearBulk, HG>;
 using Contact = coupling::DemFemContact<Law>;
 using Coupled = mpi::DemFemContactDecomposition<Law, DemD, FemD>;
 
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
-bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-std::string sci(double x) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3e", x);
-  return t;
-}
 
 const dem::elastic_material garnet{250e9, 0.27}, steel{210e9, 0.30};
 constexpr real R = 100e-6, rho_g = 4100, E_s = 210e9, nu_s = 0.30, rho_s = 7850, h_el = 50e-6;

@@ -30,6 +30,8 @@
 #include <awj/fem/solver.hpp>
 #include <awj/mpi/fem.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,26 +46,12 @@
 #include <unistd.h>
 
 using namespace awj;
+using namespace awj_mpi_test;
 using Model = fem::JohnsonCook1983;
 using Decomposition = mpi::FemDecomposition<Model>;
 using Solver = fem::Solver<Model>;
 
 namespace {
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
-bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-std::string sci(double x) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3e", x);
-  return t;
-}
 
 constexpr double rho = 7830.0, punch_m_s = 60.0;
 fem::hex_mesh block() { return fem::box_mesh(vec3::Zero(), vec3(12e-3, 4e-3, 4e-3), {12, 4, 4}); }

@@ -31,6 +31,8 @@
 #include <awj/mpi/sph.hpp>
 #include <awj/sph.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,31 +47,12 @@
 #include <unistd.h>
 
 using namespace awj;
+using namespace awj_mpi_test;
 using Solver = sph::Solver<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagrossi2009>;
 using Decomposition = mpi::SphDecomposition<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagrossi2009>;
 
 namespace {
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
-std::string sci(double v) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3e", v);
-  return t;
-}
 
-struct lcg {  // 64-bit LCG (Knuth's MMIX constants), top 53 bits: the same numbers on every rank
-  std::uint64_t s;
-  double operator()() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 constexpr double dx = 1e-4, c0 = 50, stream = 5;
 constexpr int nx = 24, ny = 8, nz = 8;
@@ -95,8 +78,6 @@ void fill_block(Solver& s) {
   for (auto& vi : v) vi = vec3(stream + u() - 0.5, u() - 0.5, u() - 0.5);
 }
 
-bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 struct difference {
   std::size_t differ = 0, missing = 0;

@@ -26,6 +26,8 @@
 #include <awj/simulation.hpp>
 #include <awj/sph.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -36,6 +38,7 @@
 #include <vector>
 
 using namespace awj;
+using namespace awj_mpi_test;
 using Water = sph::Solver<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagrossi2009>;
 using SphD = mpi::SphDecomposition<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagrossi2009>;
 using Grains = dem::Solver<dem::HertzMindlin>;
@@ -44,26 +47,6 @@ using Drag = coupling::SchillerNaumann1933;
 using Coupled = mpi::SphDemDragDecomposition<Drag, SphD, DemD>;
 
 namespace {
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
-std::string sci(double v) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3e", v);
-  return t;
-}
-struct lcg {  // 64-bit LCG (Knuth's MMIX constants), top 53 bits: the same numbers on every rank
-  std::uint64_t s;
-  double operator()() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 constexpr double dx = 1e-4, c0 = 50, stream = 5;
 constexpr int nx = 24, ny = 8, nz = 8;

@@ -21,6 +21,8 @@
 #include <awj/mpi/wear.hpp>
 #include <awj/wear.hpp>
 
+#include "check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,32 +32,12 @@
 #include <vector>
 
 using namespace awj;
+using namespace awj_mpi_test;
 using Solver = dem::Solver<dem::HertzMindlin>;
 using Decomposition = mpi::DemDecomposition<dem::HertzMindlin>;
 using Law = wear::Finnie1960;
 
 namespace {
-int failures = 0;
-int rank_of_world = 0;
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    std::printf("FAIL (rank %d): %s\n", rank_of_world, what.c_str());
-    ++failures;
-  }
-}
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-std::string sci(double x) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3e", x);
-  return t;
-}
-struct lcg {  // 64-bit LCG (Knuth's MMIX constants), top 53 bits: the same numbers on every rank
-  std::uint64_t s;
-  double operator()() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 const dem::elastic_material garnet_soft{1e7, 0.3};
 constexpr double spacing = 1.05e-3;
