@@ -57,6 +57,10 @@ foreach(_ex ${EXAMPLES})
   endif()
   string(REGEX MATCHALL "args\\.(number|integer|text|flag)\\(" _declared "${_src}")
   list(LENGTH _declared _nd)
+  # io::restart_cli(args...) declares three: --checkpoint-every, --restart, --stop-after-steps
+  string(REGEX MATCHALL "io::restart_cli\\(args" _restart "${_src}")
+  list(LENGTH _restart _nr)
+  math(EXPR _nd "${_nd} + 3 * ${_nr}")
   string(REGEX MATCHALL "\n  --[A-Za-z0-9-]+ " _listed "${help}")
   list(LENGTH _listed _nl)
   math(EXPR _nl "${_nl} - 1")  # --help

@@ -32,7 +32,6 @@ int main(int argc, char** argv) try {
   // 3. Compose: no SPH, DEM, no FEM, plus the couplings, in the order they act each step.
   Simulation sim(none{}, std::move(grains), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(in)),
                  coupling::PrescribedFlowDrag<coupling::UniformFlow, coupling::SchillerNaumann1933>(water, {}));
-  sim.set_max_dt(2e-9);  // the step until the first grain bounds it (below the grains' own bound)
 
   // 4. Run 100 us; after every step take the wall impacts and apply Finnie's law (plate p = 6 GPa).
   const wear::Finnie1960 finnie(units::GPa(6));

@@ -39,9 +39,7 @@ int main(int argc, char** argv) try {
   c.nz = args.integer("--nz", 60, "axial elements", 2, 2000);
   const std::string out = args.text("--out", "out/taylor_bar", "output folder");
   c.progress = !args.flag("--quiet", "no progress line on stderr");
-  c.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
-  c.restart = args.text("--restart", "", "checkpoint file to continue from (same options)");
-  c.stop_after_steps = args.integer("--stop-after-steps", 0, "stop after this step with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  io::restart_cli(args, c);  // --checkpoint-every, --restart, --stop-after-steps
   if (args.finish()) return 0;
   c.checkpoint_dir = out;  // also the final checkpoint of an interrupted run
   io::catch_interrupts();

@@ -1,10 +1,10 @@
 // bench/speed_accuracy_cases/nozzle.cpp: the nozzle-mixing rungs of bench/speed_accuracy, run
-// through examples/nozzle_mixing/scene.hpp (the example's own scene: one code path).
+// through the library's cases::run_nozzle_mixing, the example's own case (one code path).
 //   reduced : the focusing-tube ODE (jet at 600 m/s, Schiller-Naumann), microseconds
 //   one-way : DEM garnet in the prescribed jet through the Table 1 nozzle mesh, grains fed at the
 //             side inlet's junction at 30 m/s (the example's --quick settings), at several mesh
 //             resolutions (nodes around the axis) and simulated times (how many grains leave)
-//   two-way : the example's --fidelity two-way (two_way.hpp): one-way spin-up 400 us, then an
+//   two-way : the example's --fidelity two-way (awj/cases/nozzle_two_way.hpp): one-way spin-up 400 us, then an
 //             SPH-DEM window (SPH water from the orifice exit to 3 mm into the tube, cone and tube
 //             walls, penalty coupling: the example's defaults) of 50 us, then a one-way tail of 300 us, grains fed at 10 m/s (the example's
 //             two-way defaults); at SPH spacings of 80 um (4 particles across the 0.33 mm jet) and
@@ -20,7 +20,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "../../examples/nozzle_mixing/scene.hpp"
+#include <awj/cases/nozzle_mixing.hpp>
 #include "cases.hpp"
 
 namespace sa {
@@ -37,7 +37,7 @@ struct window {
 };
 
 nozzle_run run(const std::string& fidelity, int segments, double end_us, const std::string& dir, const window& w = {}) {
-  nozzle_case c;
+  awj::cases::nozzle_mixing_case c;
   c.fidelity = fidelity;
   c.segments = segments;
   c.inject_at = "junction";
@@ -52,7 +52,7 @@ nozzle_run run(const std::string& fidelity, int segments, double end_us, const s
   c.quiet = true;
   c.plots = false;
   c.out = dir;
-  run_nozzle_case(c);
+  awj::cases::run_nozzle_mixing(c);
   const auto j = awj::io::read_json(dir + "/summary.json");
   nozzle_run r;
   r.grain_m_s = summary_number(j, "abrasive_exit_speed_m_s", true);

@@ -4,44 +4,30 @@
 //   nozzle_mixing [--fidelity reduced|one-way|two-way] [--pressure-MPa P | --jet-speed-m-s 600]
 //                 [--abrasive-kg-min 0.18] [--end-us T] [--out DIR] [--quick] ...   (--help)
 //
-// Three rungs of the fidelity ladder answer the same question and write the same summary.json:
+// The case is the library's cases::run_nozzle_mixing (awj/cases/nozzle_mixing.hpp); this file is
+// its command line. Three rungs of the fidelity ladder answer the same question and write the
+// same summary.json:
 //   reduced : jet speed from the pressure + the grain-acceleration ODE along the tube (seconds)
 //   one-way : DEM grains injected through the side inlet into a prescribed water jet (drag,
 //             walls of the nozzle mesh, Finnie wear of every wall impact)
 //   two-way : SPH water + DEM grains coupled both ways in a window (chamber to 3 mm into the
-//             tube, 300 us) between a one-way spin-up and a one-way tail (two_way.hpp)
+//             tube, 300 us) between a one-way spin-up and a one-way tail
 // The DEM rungs' grains break on their wall impacts (--breakage, dem::BreakageModel with assumed
 // garnet constants); summary.json gives the feed's and the exits' sizes and the broken share.
 // Outputs in --out: summary.json, axial_profile.csv, trajectories.csv, grains_*.vtu + grains.pvd,
 // wall_wear.vtp (wear depth per face), wear_regions.csv, bore_growth.csv (the tube's bore growth
 // per hour along its axis under the carbide erosion law, and its life: tube_life_h), exits.csv
 // (every exit, fragments with their own diameters), breakage_events.csv, axial_profile.png.
-#include <algorithm>
-#include <awj/awj.hpp>
+#include <awj/cases/nozzle_mixing.hpp>
 #include <awj/io/cli.hpp>
-#include <awj/coupling/drag.hpp>
-#include <awj/coupling/nozzle_tracking.hpp>
-#include <awj/coupling/prescribed_flow.hpp>
-#include <awj/dem.hpp>
-#include <awj/geometry/nozzle.hpp>
-#include <awj/models/grain_acceleration.hpp>
-#include <awj/models/jet_speed.hpp>
-#include <awj/simulation.hpp>
-#include <awj/wear/finnie1960.hpp>
-#include <awj/wear/wear_map.hpp>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
-#include <string>
-#include <vector>
-
-#include "scene.hpp"
 
 int main(int argc, char** argv) try {
   using namespace awj;
   io::cli args(argc, argv,
                "nozzle_mixing: water and garnet in the Table 1 AWJ nozzle (Du et al.): exit speeds and nozzle wear");
-  nozzle_case c;
+  cases::nozzle_mixing_case c;
   c.fidelity = args.text("--fidelity", "one-way", "model rung", {"reduced", "one-way", "two-way"});
   c.pressure_MPa = args.number("--pressure-MPa", 0.0, "pump pressure; 0: use --jet-speed-m-s", 0.0, 700.0);
   c.jet_speed_m_s = args.number("--jet-speed-m-s", 600.0, "water speed at the orifice (the study's 600 m/s)", 10.0, 1200.0);
@@ -122,38 +108,14 @@ int main(int argc, char** argv) try {
                               "two-way: the window's jet as an SPH core and a mist of droplet parcels carrying the one-way Gaussian spray's water outside the orifice radius, which push grains by droplet impaction both ways (coupling::SprayEdge); off: the whole jet SPH water",
                               {"on", "off"}) == "on";
   c.mist_parcels_per_us = args.number("--mist-parcels-per-us", 1000.0, "two-way, --two-way-mist on: droplet parcels emitted per us (their mass: the mist's mass flow over the rate)", 1.0, 1e6);
+  c.two_way_dem_substeps = static_cast<int>(args.integer("--two-way-dem-substeps", 4,
+                                                          "two-way: the DEM's sub-steps per window step at most (the window's step is the smallest of the SPH's, the couplings' and this many DEM steps)", 1, 1000));
   c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at 30 m/s (at the junction unless --inject-at says otherwise), 400 us, breakage fragments below 100 um to the fines");
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.out = args.text("--out", "out/nozzle_mixing", "output folder");
-  c.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
-  c.restart = args.text("--restart", "", "checkpoint file to continue from (same scene options)");
-  c.stop_after_steps = args.integer("--stop-after-steps", 0, "stop after this global step with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  io::restart_cli(args, c);  // --checkpoint-every, --restart, --stop-after-steps
   if (args.finish()) return 0;
-  if (const double bore_mm = units::to_mm(geometry::NozzleParams{}.tube_diameter_m); c.bore_limit_mm != 0 && !(c.bore_limit_mm > bore_mm))
-    throw invalid_argument("--bore-limit-mm", c.bore_limit_mm, "0 (10 % over the bore) or (" + io::csv_table::format(bore_mm) + ", 100], larger than the tube's bore");
-  (void)nozzle_detail::garnet_breakage(c);  // the breakage constants and pattern, refused before anything is written
-  if (c.inject_at == "auto") c.inject_at = c.fidelity == "two-way" || c.quick ? "junction" : "outer";
-  // --quick: the DEM step follows the smallest grain present (its contact time scales with its
-  // size): with fragments down to the default 20 um the one-way quick run takes 237 747 steps,
-  // 2.7 times the 88 816 without breakage. Fragments below 100 um, two thirds of the feed's
-  // smallest 150 um, go to the fines instead (106 843 steps): fragments of 100-150 um still reach
-  // the exit file, and the fines' term of the mass balance is not zero.
-  if (c.quick) c.breakage_min_diameter_um = std::max(c.breakage_min_diameter_um, 100.0);
-  if (c.quick && c.fidelity == "two-way") {
-    // smoke test of the two-way path: coarse water, short phases
-    c.dx_um = std::max(c.dx_um, 80.0);
-    c.spinup_us = std::min(c.spinup_us, 100.0);
-    c.two_way_us = std::min(c.two_way_us, 5.0);
-    c.tail_us = std::min(c.tail_us, 20.0);
-    c.feed_speed_m_s = std::max(c.feed_speed_m_s, 30.0);
-    c.frames = std::min(c.frames, 4);
-  } else if (c.quick) {
-    c.feed_speed_m_s = std::max(c.feed_speed_m_s, 30.0);
-    if (c.end_us == 0) c.end_us = 400;
-    c.frames = std::min(c.frames, 4);
-  }
-  const auto summary = run_nozzle_case(c);
-  std::printf("%s\n", summary.c_str());
+  std::printf("%s\n", cases::run_nozzle_mixing(c).c_str());
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "%s\n", e.what());

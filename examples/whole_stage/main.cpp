@@ -54,9 +54,7 @@ int main(int argc, char** argv) try {
   c.quiet = args.flag("--quiet", "no progress line on stderr");
   c.plots = !args.flag("--no-plots", "no force.png");
   c.out = args.text("--out", "out/whole_stage", "output folder");
-  c.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
-  c.restart = args.text("--restart", "", "checkpoint file to continue from (same scene options)");
-  c.stop_after_steps = args.integer("--stop-after-steps", 0, "stop after this global step with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  io::restart_cli(args, c);  // --checkpoint-every, --restart, --stop-after-steps
   if (args.finish()) return 0;
   if (c.end_us == 0) c.end_us = c.quick ? 20 : (c.fidelity == "grains-and-water" ? 50 : 150);
   if (c.quick) {

@@ -217,6 +217,9 @@ class Injector {
     return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r * o_.density_kg_m3;
   }
   const injector_options& options() const noexcept { return o_; }
+  /// The smallest grain it can add (the size distribution's smallest diameter / 2) and the grains' density.
+  real smallest_radius_m() const noexcept { return 0.5 * o_.sizes.min_diameter_m; }
+  real density_kg_m3() const noexcept { return o_.density_kg_m3; }
   /// Sieve distributions: the mass injected in each bin (between sieves k and k + 1), kg.
   const std::vector<real>& injected_mass_by_bin_kg() const noexcept { return by_bin_kg_; }
 

@@ -17,6 +17,15 @@
 
 namespace awj::dem {
 
+/// The step bound of one grain: its contact time with its twin and with a wall, and its Rayleigh time.
+template <class Law, class Rolling, class Search>
+inline real Solver<Law, Rolling, Search>::step_bound_for(real radius_m, real mass_kg, real density_kg_m3) const {
+  const real v = opt_.max_impact_speed_m_s;
+  const real t = std::min({law_.contact_time_s(0.5 * radius_m, 0.5 * mass_kg, v), wall_law_.contact_time_s(radius_m, mass_kg, v)}) *
+                 opt_.contact_time_fraction;
+  return std::min(t, opt_.rayleigh_fraction * law_.rayleigh_time_s(radius_m, density_kg_m3));
+}
+
 /// The largest step step() accepts (infinite without grains).
 template <class Law, class Rolling, class Search>
 inline real Solver<Law, Rolling, Search>::stable_dt() {
@@ -24,14 +33,11 @@ inline real Solver<Law, Rolling, Search>::stable_dt() {
   const auto r = std::as_const(g_).template span<awj::field::radius>();
   const auto m = std::as_const(g_).template span<awj::field::mass>();
   real bound = std::numeric_limits<real>::infinity();
-  const real v = opt_.max_impact_speed_m_s;
   // The contact time grows with mass and radius: the smallest grain (with its twin and with a
   // wall) and the smallest Rayleigh time bound every pair of a size distribution.
   for (std::size_t i = 0; i < r.size(); ++i) {
     const real rho = m[i] / (4.0 / 3.0 * 3.14159265358979323846 * r[i] * r[i] * r[i]);
-    const real t = std::min({law_.contact_time_s(0.5 * r[i], 0.5 * m[i], v), wall_law_.contact_time_s(r[i], m[i], v)}) *
-                   opt_.contact_time_fraction;
-    bound = std::min({bound, t, opt_.rayleigh_fraction * law_.rayleigh_time_s(r[i], rho)});
+    bound = std::min(bound, step_bound_for(r[i], m[i], rho));
   }
   dt_bound_ = bound;
   dt_bound_valid_ = true;

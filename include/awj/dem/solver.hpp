@@ -212,6 +212,11 @@ class Solver {
 
   /// The largest step step() accepts (infinite without grains; integrator.hpp).
   real stable_dt();
+  /// The step bound one grain of radius_m, mass_kg and density_kg_m3 sets (the minimum of the
+  /// contact-time bound with its twin and with a wall at max_impact_speed_m_s, and the Rayleigh
+  /// bound): stable_dt() is its minimum over the grains present; a grain source bounds the step
+  /// by the smallest grain it can add (coupling::GrainSource).
+  real step_bound_for(real radius_m, real mass_kg, real density_kg_m3) const;
   /// Advances every grain by dt_s (velocity Verlet; integrator.hpp).
   void step(real dt_s);
   /// step(dt_s) in two halves, for a layer that overwrites some grains' states in between (the

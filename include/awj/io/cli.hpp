@@ -71,6 +71,32 @@ class cli {
   CLI::Option* help_ = nullptr;
 };
 
+/// The checkpoint and restart options every long-running example takes, declared in one call
+/// (docs/reliability.md): --checkpoint-every N (steps between checkpoints
+/// <out>/checkpoint-<step>.ckpt; 0: only on SIGINT/SIGTERM), --restart FILE (continue from a
+/// checkpoint, the same scene options) and --stop-after-steps N (stop after that global step with
+/// a final checkpoint; 0: run to the end).
+struct restart_options {
+  long long checkpoint_every = 0;
+  std::string restart;
+  long long stop_after_steps = 0;
+};
+inline restart_options restart_cli(cli& args) {
+  restart_options r;
+  r.checkpoint_every = args.integer("--checkpoint-every", 0, "steps between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
+  r.restart = args.text("--restart", "", "checkpoint file to continue from (same scene options)");
+  r.stop_after_steps = args.integer("--stop-after-steps", 0, "stop after this global step with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  return r;
+}
+/// The same into a case's fields checkpoint_every, restart and stop_after_steps.
+template <class Case>
+void restart_cli(cli& args, Case& c) {
+  const restart_options r = restart_cli(args);
+  c.checkpoint_every = r.checkpoint_every;
+  c.restart = r.restart;
+  c.stop_after_steps = r.stop_after_steps;
+}
+
 }  // namespace awj::io
 
 #ifndef AWJ_CLI_COMPILED

@@ -124,7 +124,7 @@ namespace {
 // A 600 m/s jet of the nozzle's orifice (0.33 mm) at the nozzle's two-way resolution and water
 // (dx = 55 um, h = 1.3 dx, Tait at c0 = 1480 m/s with the -0.1 MPa cavitation floor), injected at
 // z = 0 and pre-filled to z = 2 mm, with one 180 um garnet grain (m = 1.25e-8 kg) at (x0, 0, 0.8 mm)
-// moving at v0 (examples/nozzle_mixing/two_way.hpp builds its window the same way).
+// moving at v0 (awj/cases/nozzle_two_way.hpp builds its window the same way).
 struct jet_case {
   static constexpr double dxj = 55e-6, U = 600, rjet = 165e-6, Rg = 90e-6;
   static Water water(const vec3& xg) {

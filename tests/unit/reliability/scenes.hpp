@@ -189,10 +189,6 @@ struct nozzle_quick {
     sim = std::make_unique<NozzleSim>(none{}, std::move(d), none{}, coupling::GrainSource<dem::Injector>(dem::Injector(io)),
                                       coupling::PrescribedFlowDrag<coupling::NozzleJetField, coupling::SchillerNaumann1933>(*field, {}),
                                       coupling::NozzleTracker<Wear, in_jet>(*wear, in_jet{field.get()}, tp));
-    const DemLaw gg(garnet, garnet, 0.5, 0.3), gw(garnet, wc, 0.5, 0.3);
-    const real r = 0.5 * io.sizes.min_diameter_m, m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * io.density_kg_m3;
-    const real tc = std::min(gg.contact_time_s(0.5 * r, 0.5 * m, opt.max_impact_speed_m_s), gw.contact_time_s(r, m, opt.max_impact_speed_m_s));
-    sim->set_max_dt(std::min(opt.contact_time_fraction * tc, opt.rayleigh_fraction * gg.rayleigh_time_s(r, io.density_kg_m3)));
   }
   void steps(int n) {
     for (int k = 0; k < n; ++k) sim->step();
