@@ -103,8 +103,14 @@ class SphDemPenalty {
 
   template <class Sim>
   void before_step(Sim& sim, real /*dt*/) {
-    auto& sph = sim.sph();
-    auto& dem = sim.dem();
+    evaluate(sim.sph(), sim.dem());
+  }
+  /// before_step's work on an SPH solver (or a view of the water near the grains, as
+  /// awj::mpi::SphDemPenaltyDecomposition passes) and a DEM solver. active: per grain of the
+  /// DEM's store, 0 for a grain to skip (a ghost copy of another rank's grain; its external force
+  /// is left as it is); nullptr: every grain.
+  template <class SPH, class DEM>
+  void evaluate(SPH& sph, DEM& dem, const char* active = nullptr) {
     sph.update_search();  // index the particles present now (injection and outflow change them)
     const auto xs = sph.positions();
     const auto vs = sph.velocities();
@@ -124,11 +130,13 @@ class SphDemPenalty {
     contacts_ = 0;
     max_overlap_ = 0;
     real reach = 0;
-    for (std::size_t i = 0; i < xg.size(); ++i) reach = std::max(reach, rg[i] + s);
+    for (std::size_t i = 0; i < xg.size(); ++i)
+      if (!active || active[i]) reach = std::max(reach, rg[i] + s);
     const bool own = reach > sph.support_radius_m();
-    if (own && !xg.empty()) grid_.build(xs, reach);
+    if (own && !xg.empty() && !xs.empty()) grid_.build(xs, reach);
 
     for (std::size_t i = 0; i < xg.size(); ++i) {
+      if (active && !active[i]) continue;
       vec3 F = vec3::Zero();
       const real R = rg[i] + s;
       auto pair = [&](index_t j, const vec3& /*q - x_j*/, real r2) {
@@ -146,8 +154,11 @@ class SphDemPenalty {
         ++contacts_;
         max_overlap_ = std::max(max_overlap_, delta / s);
       };
-      if (own) grid_.for_each_neighbour_of_point(xg[i], R, pair);
-      else sph.search().for_each_neighbour_of_point(xg[i], R, pair);
+      if (own) {
+        if (!xs.empty()) grid_.for_each_neighbour_of_point(xg[i], R, pair);  // an empty list answers nothing
+      } else {
+        sph.search().for_each_neighbour_of_point(xg[i], R, pair);
+      }
       fext[i] = F;
       force_grains_ += F;
     }

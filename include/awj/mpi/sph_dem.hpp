@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <span>
 #include <string>
@@ -43,15 +44,17 @@
 namespace awj::mpi {
 
 namespace detail {
-/// The water particles near a rank's grains, as coupling::SphDemDrag reads an SPH solver.
-template <class Kernel>
+/// The water particles near a rank's grains, as the SPH-DEM couplings (coupling::SphDemDrag,
+/// coupling::SphDemPenalty) read an SPH solver: the received particles' states, indexed by a cell
+/// list of the support; the kernel and the constants (eos(), options()) are the rank's solver's.
+template <class Solver>
 class remote_water {
  public:
   struct particle {
     id_t id;
     double x[3], v[3], rho, p, m;
   };
-  explicit remote_water(Kernel k, real h, real support) : K_(std::move(k)), h_(h), support_(support) {}
+  explicit remote_water(const Solver& s) : s_(&s) {}
 
   void assign(const std::vector<particle>& in) {
     const std::size_t n = in.size();
@@ -62,11 +65,11 @@ class remote_water {
       v_[j] = vec3(in[j].v[0], in[j].v[1], in[j].v[2]);
       rho_[j] = in[j].rho, p_[j] = in[j].p, m_[j] = in[j].m;
     }
-    if (n) search_.build(std::span<const vec3>(x_), support_);
+    if (n) search_.build(std::span<const vec3>(x_), s_->support_radius_m());
   }
   std::size_t size() const noexcept { return x_.size(); }
 
-  // ---- what coupling::SphDemDrag reads of an SPH solver
+  // ---- what the couplings read of an SPH solver
   void update_search() noexcept {}
   std::span<const vec3> positions() const noexcept { return x_; }
   std::span<const vec3> velocities() const noexcept { return v_; }
@@ -75,9 +78,12 @@ class remote_water {
   std::span<const real> masses() const noexcept { return m_; }
   std::span<const std::uint8_t> kinds() const noexcept { return kind_; }
   std::span<vec3> external_acceleration() noexcept { return acc_; }
-  const Kernel& kernel() const noexcept { return K_; }
-  real smoothing_length_m() const noexcept { return h_; }
-  real support_radius_m() const noexcept { return support_; }
+  std::span<const vec3> external_acceleration() const noexcept { return acc_; }
+  decltype(auto) kernel() const noexcept { return s_->kernel(); }
+  decltype(auto) eos() const noexcept { return s_->eos(); }
+  decltype(auto) options() const noexcept { return s_->options(); }
+  real smoothing_length_m() const noexcept { return s_->smoothing_length_m(); }
+  real support_radius_m() const noexcept { return s_->support_radius_m(); }
   /// The index of the received particles; an empty index answers no query.
   struct empty_or_cells {
     const remote_water* w;
@@ -90,24 +96,154 @@ class remote_water {
   empty_or_cells search() const noexcept { return {this}; }
 
  private:
-  Kernel K_;
-  real h_, support_;
+  const Solver* s_;
   std::vector<vec3> x_, v_, acc_;
   std::vector<real> rho_, p_, m_;
   std::vector<std::uint8_t> kind_;
   neighbour::CellList<3> search_;
 };
+
+/// Every rank's box of its owned grains, each grain grown by grow(i) [m] (MPI_Allgather, 7
+/// doubles a rank: lo, hi, 1 when the rank owns a grain). Collective.
+template <class DemD, class Grow>
+std::vector<double> owned_grain_boxes(MPI_Comm comm, DemD& dem, Grow&& grow) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  double box[7] = {0, 0, 0, 0, 0, 0, 0};
+  const auto x = std::as_const(dem.solver().grains()).template span<awj::field::position<3>>();
+  const auto own = dem.owned();
+  vec3 lo = vec3::Constant(std::numeric_limits<real>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (own[i]) {
+      const vec3 g = vec3::Constant(grow(i));
+      lo = lo.cwiseMin(x[i] - g), hi = hi.cwiseMax(x[i] + g);
+    }
+  for (int a = 0; a < 3; ++a) box[a] = lo[a], box[3 + a] = hi[a];
+  box[6] = lo[0] <= hi[0] ? 1 : 0;
+  std::vector<double> boxes(static_cast<std::size_t>(7 * size));
+  check(MPI_Allgather(box, 7, MPI_DOUBLE, boxes.data(), 7, MPI_DOUBLE, comm), "MPI_Allgather");
+  return boxes;
+}
+
+/// The SPH-DEM couplings' exchange of water: gather() sends each owned fluid particle to every
+/// rank whose grain box holds it and indexes what arrives (near); after the coupling filled
+/// near's external accelerations, return_reactions() sends each touched particle's share back to
+/// its owner, which sets its external acceleration to the ranks' shares added in rank order
+/// (zeroed first, as the one-rank couplings do). Collective, both.
+template <class Solver>
+class water_exchange {
+ public:
+  using particle = typename remote_water<Solver>::particle;
+  explicit water_exchange(const Solver& s) : near(s) {}
+
+  template <class SphD>
+  void gather(MPI_Comm comm, SphD& sph, const std::vector<double>& boxes) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    const auto& s = sph.solver();
+    std::vector<std::vector<unsigned char>> send(static_cast<std::size_t>(size));
+    const auto xs = s.positions();
+    const auto vs = s.velocities();
+    const auto rho = s.densities();
+    const auto p = s.pressures();
+    const auto m = s.masses();
+    const auto kd = s.kinds();
+    const auto ids = s.ids();
+    const auto own = sph.owned();
+    constexpr auto fluid = static_cast<std::uint8_t>(sph::kind::fluid);
+    for (std::size_t j = 0; j < xs.size(); ++j) {
+      if (!own[j] || kd[j] != fluid) continue;
+      for (int q = 0; q < size; ++q) {
+        const double* b = &boxes[static_cast<std::size_t>(7 * q)];
+        if (b[6] == 0) continue;
+        bool in = true;
+        for (int a = 0; a < 3; ++a) in = in && xs[j][a] >= b[a] && xs[j][a] <= b[3 + a];
+        if (!in) continue;
+        const particle r{ids[j], {xs[j][0], xs[j][1], xs[j][2]}, {vs[j][0], vs[j][1], vs[j][2]}, rho[j], p[j], m[j]};
+        append(send[static_cast<std::size_t>(q)], r);
+        if (q != rank) ++remote_particles;
+      }
+    }
+    const std::vector<unsigned char> got = exchange_bytes(comm, send, counts_, displs_);
+    in_.resize(got.size() / sizeof(particle));
+    if (!in_.empty()) std::memcpy(static_cast<void*>(in_.data()), got.data(), got.size());
+  }
+  /// Indexes the received particles (may throw: call inside the coupling's guarded section).
+  void index() { near.assign(in_); }
+
+  template <class SphD>
+  void return_reactions(MPI_Comm comm, SphD& sph) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    struct share {
+      id_t id;
+      double a[3];
+    };
+    std::vector<std::vector<unsigned char>> send(static_cast<std::size_t>(size));
+    const auto acc = std::as_const(near).external_acceleration();
+    for (int src = 0; src < size; ++src) {
+      const std::size_t k0 = static_cast<std::size_t>(displs_[static_cast<std::size_t>(src)]) / sizeof(particle);
+      const std::size_t k1 = k0 + static_cast<std::size_t>(counts_[static_cast<std::size_t>(src)]) / sizeof(particle);
+      for (std::size_t k = k0; k < k1; ++k)
+        if (acc[k] != vec3::Zero()) {
+          append(send[static_cast<std::size_t>(src)], share{in_[k].id, {acc[k][0], acc[k][1], acc[k][2]}});
+          if (src != rank) ++remote_reactions;
+        }
+    }
+    std::vector<int> counts, displs;
+    const std::vector<unsigned char> back = exchange_bytes(comm, send, counts, displs);
+    auto& s = sph.solver();
+    const auto ids = s.ids();
+    const auto own = sph.owned();
+    auto a = s.external_acceleration();
+    for (auto& v : a) v.setZero();
+    // the ranks' shares in rank order (the exchange's order) onto the owned particles
+    order_.clear();
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      if (own[j]) order_.emplace_back(ids[j], j);
+    std::sort(order_.begin(), order_.end());
+    for (std::size_t at = 0; at + sizeof(share) <= back.size(); at += sizeof(share)) {
+      share sh;
+      std::memcpy(static_cast<void*>(&sh), back.data() + at, sizeof(share));
+      const auto it = std::lower_bound(order_.begin(), order_.end(), std::pair<id_t, std::size_t>(sh.id, 0));
+      a[it->second] += vec3(sh.a[0], sh.a[1], sh.a[2]);
+    }
+  }
+
+  remote_water<Solver> near;
+  long long remote_particles = 0;  ///< particles sent to other ranks' grains so far
+  long long remote_reactions = 0;  ///< reactions sent back to other ranks so far
+
+ private:
+  template <class T>
+  static void append(std::vector<unsigned char>& b, const T& v) {
+    const std::size_t at = b.size();
+    b.resize(at + sizeof(T));
+    std::memcpy(b.data() + at, static_cast<const void*>(&v), sizeof(T));
+  }
+  std::vector<particle> in_;
+  std::vector<int> counts_, displs_;
+  std::vector<std::pair<id_t, std::size_t>> order_;
+};
+
+/// "awj: rank R: <what>" of an exception on this rank.
+inline std::string rank_failure(int rank, const std::exception& e) {
+  std::string w = e.what();
+  if (w.rfind("awj: ", 0) == 0) w.erase(0, 5);
+  return "awj: rank " + std::to_string(rank) + ": " + w;
+}
 }  // namespace detail
 
 template <class Drag, class SphD, class DemD>
 class SphDemDragDecomposition {
  public:
   using coupling_type = coupling::SphDemDrag<Drag>;
-  using kernel_type = std::remove_cvref_t<decltype(std::declval<SphD&>().solver().kernel())>;
+  using water_solver = typename SphD::solver_type;
 
   SphDemDragDecomposition(MPI_Comm comm, SphD& water, DemD& grains, coupling_type drag)
-      : comm_(comm), sph_(water), dem_(grains), c_(std::move(drag)),
-        near_(water.solver().kernel(), water.solver().smoothing_length_m(), water.solver().support_radius_m()) {
+      : comm_(comm), sph_(water), dem_(grains), c_(std::move(drag)), x_(water.solver()) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
   }
@@ -123,86 +259,17 @@ class SphDemDragDecomposition {
   real step() { return step(stable_dt()); }
   /// One step of dt_s: the drag of t^n, then the water and the grains. Collective.
   real step(real dt_s) {
-    auto& s = sph_.solver();
-    const real support = s.support_radius_m();
-    double box[7] = {0, 0, 0, 0, 0, 0, 0};
-    {
-      const auto x = std::as_const(dem_.solver().grains()).template span<awj::field::position<3>>();
-      const auto own = dem_.owned();
-      vec3 lo = vec3::Constant(std::numeric_limits<real>::infinity()), hi = -lo;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        if (own[i]) lo = lo.cwiseMin(x[i]), hi = hi.cwiseMax(x[i]);
-      for (int a = 0; a < 3; ++a) box[a] = lo[a] - support, box[3 + a] = hi[a] + support;
-      box[6] = lo[0] <= hi[0] ? 1 : 0;
-    }
-    std::vector<double> boxes(static_cast<std::size_t>(7 * size_));
-    detail::check(MPI_Allgather(box, 7, MPI_DOUBLE, boxes.data(), 7, MPI_DOUBLE, comm_), "MPI_Allgather");
-    // the owned water particles to the ranks whose box holds them
-    using particle = typename detail::remote_water<kernel_type>::particle;
-    std::vector<std::vector<unsigned char>> send(static_cast<std::size_t>(size_));
-    const auto xs = s.positions();
-    const auto vs = s.velocities();
-    const auto rho = s.densities();
-    const auto p = s.pressures();
-    const auto m = s.masses();
-    const auto kd = s.kinds();
-    const auto ids = s.ids();
-    const auto own = sph_.owned();
-    constexpr auto fluid = static_cast<std::uint8_t>(sph::kind::fluid);
-    for (std::size_t j = 0; j < xs.size(); ++j) {
-      if (!own[j] || kd[j] != fluid) continue;
-      for (int q = 0; q < size_; ++q) {
-        const double* b = &boxes[static_cast<std::size_t>(7 * q)];
-        if (b[6] == 0) continue;
-        bool in = true;
-        for (int a = 0; a < 3; ++a) in = in && xs[j][a] >= b[a] && xs[j][a] <= b[3 + a];
-        if (!in) continue;
-        const particle r{ids[j], {xs[j][0], xs[j][1], xs[j][2]}, {vs[j][0], vs[j][1], vs[j][2]}, rho[j], p[j], m[j]};
-        append(send[static_cast<std::size_t>(q)], r);
-        if (q != rank_) ++remote_particles_;
-      }
-    }
-    std::vector<int> counts, displs;
-    const std::vector<unsigned char> got = detail::exchange_bytes(comm_, send, counts, displs);
-    std::vector<particle> in(got.size() / sizeof(particle));
-    if (!in.empty()) std::memcpy(static_cast<void*>(in.data()), got.data(), got.size());
+    const real support = sph_.solver().support_radius_m();
+    x_.gather(comm_, sph_, detail::owned_grain_boxes(comm_, dem_, [&](std::size_t) { return support; }));
     std::string failure;
     try {
-      near_.assign(in);
-      c_.evaluate(near_, dem_.solver(), dem_.owned().data());
+      x_.index();
+      c_.evaluate(x_.near, dem_.solver(), dem_.owned().data());
     } catch (const std::exception& e) {
-      std::string w = e.what();
-      if (w.rfind("awj: ", 0) == 0) w.erase(0, 5);
-      failure = "awj: rank " + std::to_string(rank_) + ": " + w;
+      failure = detail::rank_failure(rank_, e);
     }
     detail::raise_everywhere(comm_, failure);
-    // the reactions back to the particles' owners: (id, acceleration) for each particle touched
-    struct share {
-      id_t id;
-      double a[3];
-    };
-    for (auto& b : send) b.clear();
-    const auto acc = near_.external_acceleration();
-    for (int src = 0; src < size_; ++src) {
-      const std::size_t k0 = static_cast<std::size_t>(displs[static_cast<std::size_t>(src)]) / sizeof(particle);
-      const std::size_t k1 = k0 + static_cast<std::size_t>(counts[static_cast<std::size_t>(src)]) / sizeof(particle);
-      for (std::size_t k = k0; k < k1; ++k)
-        if (acc[k] != vec3::Zero()) append(send[static_cast<std::size_t>(src)], share{in[k].id, {acc[k][0], acc[k][1], acc[k][2]}});
-    }
-    const std::vector<unsigned char> back = detail::exchange_bytes(comm_, send, counts, displs);
-    auto a = s.external_acceleration();
-    for (auto& v : a) v.setZero();
-    // the ranks' shares in rank order (the exchange's order) onto the owned particles
-    order_.clear();
-    for (std::size_t j = 0; j < ids.size(); ++j)
-      if (own[j]) order_.emplace_back(ids[j], j);
-    std::sort(order_.begin(), order_.end());
-    for (std::size_t at = 0; at + sizeof(share) <= back.size(); at += sizeof(share)) {
-      share sh;
-      std::memcpy(static_cast<void*>(&sh), back.data() + at, sizeof(share));
-      const auto it = std::lower_bound(order_.begin(), order_.end(), std::pair<id_t, std::size_t>(sh.id, 0));
-      a[it->second] += vec3(sh.a[0], sh.a[1], sh.a[2]);
-    }
+    x_.return_reactions(comm_, sph_);
     sph_.step(dt_s);
     dem_.step(dt_s);
     time_ += dt_s;
@@ -232,26 +299,17 @@ class SphDemDragDecomposition {
     return {vec3(g[0], g[1], g[2]), g[3]};
   }
   /// Water particles this rank sent to other ranks' grains so far.
-  long long remote_particles() const noexcept { return remote_particles_; }
+  long long remote_particles() const noexcept { return x_.remote_particles; }
 
  private:
-  template <class T>
-  static void append(std::vector<unsigned char>& b, const T& v) {
-    const std::size_t at = b.size();
-    b.resize(at + sizeof(T));
-    std::memcpy(b.data() + at, static_cast<const void*>(&v), sizeof(T));
-  }
-
   MPI_Comm comm_;
   SphD& sph_;
   DemD& dem_;
   coupling_type c_;
   int rank_ = 0, size_ = 1;
-  detail::remote_water<kernel_type> near_;
-  std::vector<std::pair<id_t, std::size_t>> order_;
+  detail::water_exchange<water_solver> x_;
   real time_ = 0;
   std::int64_t steps_ = 0;
-  long long remote_particles_ = 0;
 };
 
 }  // namespace awj::mpi
