@@ -242,6 +242,8 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
                  "a wear map across ranks sums every impact once on its face's owner and gives the serial map bit for bit" awj_zoltan)
     awj_mpi_test(test_mpi_sph_dem mpi/sph_dem.cpp
                  "SPH-DEM drag across ranks gives the serial run to round-off and conserves momentum" awj_zoltan)
+    awj_mpi_test(test_mpi_sph_dem_penalty mpi/sph_dem_penalty.cpp
+                 "SPH-DEM penalty across ranks gives the serial run to round-off and returns every reaction" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()
