@@ -196,7 +196,7 @@ if(AWJ_BUILD_LINK_TEST)
   if(TARGET awj_mpi)
     file(GLOB_RECURSE _awj_mpi_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/awj/mpi/*.hpp)
     if(NOT TARGET awj_zoltan)
-      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph|wear)\\.hpp$")  # need Zoltan
+      list(FILTER _awj_mpi_headers EXCLUDE REGEX "(partition|dem|fem|sph|wear|penalty)\\.hpp$")  # need Zoltan
     endif()
     set(_inc "")
     foreach(_h ${_awj_mpi_headers})
@@ -244,6 +244,8 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
                  "SPH-DEM drag across ranks gives the serial run to round-off and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_sph_dem_penalty mpi/sph_dem_penalty.cpp
                  "SPH-DEM penalty across ranks gives the serial run to round-off and returns every reaction" awj_zoltan)
+    awj_mpi_test(test_mpi_sph_fem_penalty mpi/sph_fem_penalty.cpp
+                 "SPH-FEM penalty across ranks gives the serial run to round-off and returns every reaction" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()

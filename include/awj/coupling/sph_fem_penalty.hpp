@@ -85,53 +85,72 @@ class SphFemPenalty {
     auto& sph = sim.sph();
     auto& fem = sim.fem();
     const real dt_spring = detail::water_penalty_stable_dt(p_, sph);
-    if (!prepare(fem, sph)) return dt_spring;
     // an upper bound of the step to come, hence of the kick's h; a smaller step kicks less
-    const real dt_up = std::min(dt_spring, sph.stable_dt());
+    const real cmax = contact_signal_speed_m_s(sph, fem, std::min(dt_spring, sph.stable_dt()));
+    if (!(cmax > 0)) return dt_spring;
+    return std::min(dt_spring, sph.options().cfl * sph.options().h_m / cmax);
+  }
+  /// stable_dt's acoustic part: the largest c + |v| + h_up |F| / m over the fluid particles of
+  /// the SPH store in contact with the body's surface (0 when none), h_up = (dt_prev + dt_up) / 2
+  /// for an upper bound dt_up of the step to come. The body: an FEM solver or the part of its
+  /// surface near the particles (awj::mpi::SphFemPenaltyDecomposition passes that).
+  template <class SPH, class FEM>
+  real contact_signal_speed_m_s(SPH& sph, FEM& fem, real dt_up) {
+    if (!prepare(fem, sph)) return 0;
     const real h_up = 0.5 * (dt_prev_ + dt_up);
     const auto& P = std::as_const(sph.particles());
     const auto v = P.template span<awj::field::velocity<3>>();
     const auto m = P.template span<awj::field::mass>();
     const auto c = P.template span<sph::field::sound_speed>();
     real cmax = 0;
-    each_contact(sim, [&](std::size_t j, const vec3& F) { cmax = std::max(cmax, std::max<real>(c[j], 0) + v[j].norm() + h_up * F.norm() / m[j]); });
-    if (!(cmax > 0)) return dt_spring;
-    return std::min(dt_spring, sph.options().cfl * sph.options().h_m / cmax);
+    each_contact(sph, fem, [&](std::size_t j, const vec3& F) { cmax = std::max(cmax, std::max<real>(c[j], 0) + v[j].norm() + h_up * F.norm() / m[j]); });
+    return cmax;
   }
 
   template <class Sim>
   void before_step(Sim& sim, real dt) {
-    auto& sph = sim.sph();
-    auto& fem = sim.fem();
+    evaluate(sim.sph(), sim.fem(), dt);
+  }
+  /// before_step's work on an SPH solver and a body (an FEM solver, or the part of its surface
+  /// near the particles as awj::mpi::SphFemPenaltyDecomposition passes). owned: per particle of
+  /// the SPH store, 1 for a particle whose reaction goes to the body, 0 for a ghost copy of
+  /// another rank's particle (kicked alike from the same states; its reaction is its owner's and
+  /// it is not counted in the sums); nullptr: every particle.
+  template <class SPH, class FEM>
+  void evaluate(SPH& sph, FEM& fem, real dt, const char* owned = nullptr) {
     const real h = 0.5 * (dt_prev_ + dt);
     force_water_ = force_body_ = vec3::Zero();
     contacts_ = 0;
     max_overlap_ = 0;
+    energy_in_contact_ = 0;
     if (!prepare(fem, sph)) {
       loads_.clear();
       dt_prev_ = dt;
       fem.set_coupling_energy_scale_J(0);
       return;
     }
-    real energy_in_contact = 0;
     auto& P = sph.particles();
     const auto v = P.template span<awj::field::velocity<3>>();
     const auto m = std::as_const(P).template span<awj::field::mass>();
     const auto ids = std::as_const(P).template span<awj::field::id>();
     next_.clear();
-    each_contact(sim, [&](std::size_t j, const vec3& F) {
-      for (std::size_t q = 0; q < touches_.size(); ++q) {
-        const auto& t = touches_[q];
-        const auto& qd = surf_.face(t.quad);
-        for (int i = 0; i < 4; ++i)
-          if (t.w[static_cast<std::size_t>(i)] != 0) fem.add_coupling_force(qd.n[static_cast<std::size_t>(i)], -t.w[static_cast<std::size_t>(i)] * touch_force_[q]);
-        ++contacts_;
-        max_overlap_ = std::max(max_overlap_, t.overlap / contact_radius_m(sph));
+    each_contact(sph, fem, [&](std::size_t j, const vec3& F) {
+      if (!owned || owned[j]) {
+        // a receiver of the reactions that sums them across ranks is told whose they are
+        if constexpr (requires { fem.begin_grain(ids[j]); }) fem.begin_grain(ids[j]);
+        for (std::size_t q = 0; q < touches_.size(); ++q) {
+          const auto& t = touches_[q];
+          const auto& qd = surf_.face(t.quad);
+          for (int i = 0; i < 4; ++i)
+            if (t.w[static_cast<std::size_t>(i)] != 0) fem.add_coupling_force(qd.n[static_cast<std::size_t>(i)], -t.w[static_cast<std::size_t>(i)] * touch_force_[q]);
+          ++contacts_;
+          max_overlap_ = std::max(max_overlap_, t.overlap / contact_radius_m(sph));
+        }
+        energy_in_contact_ += 0.5 * m[j] * v[j].squaredNorm();
+        force_water_ += F;
+        force_body_ -= F;
       }
-      energy_in_contact += 0.5 * m[j] * v[j].squaredNorm();
       v[j] += (h / m[j]) * F;
-      force_water_ += F;
-      force_body_ -= F;
       next_.push_back({ids[j], F});
     });
     loads_.swap(next_);
@@ -139,7 +158,7 @@ class SphFemPenalty {
     std::sort(loads_.begin(), loads_.end(), [](const particle_load& a, const particle_load& b) { return a.id < b.id; });
     // the energy the water in contact can put in: the scale of the FEM's energy checks (as the
     // grains' in DemFemContact; the FEM keeps the largest scale it has seen)
-    fem.set_coupling_energy_scale_J(energy_in_contact);
+    fem.set_coupling_energy_scale_J(energy_in_contact_);
   }
 
   /// Sums of the contact forces of the last evaluation on the water and on the body (N): equal
@@ -150,6 +169,23 @@ class SphFemPenalty {
   std::size_t contacts() const noexcept { return contacts_; }
   real max_overlap_ratio() const noexcept { return max_overlap_; }
   const sph_fem_penalty_options& options() const noexcept { return p_; }
+
+  /// A particle in contact at the last evaluation with its contact force of then.
+  struct particle_load {
+    id_t id;
+    vec3 force_N;
+  };
+  /// The contact's memory: the particles in contact at the last evaluation (by id, ascending) and
+  /// the step of then. set_loads: a memory to take over (sorted by id; a decomposition gives each
+  /// rank the loads of the particles it holds after they change ranks).
+  const std::vector<particle_load>& loads() const noexcept { return loads_; }
+  void set_loads(std::vector<particle_load> l) {
+    if (!std::is_sorted(l.begin(), l.end(), [](const particle_load& a, const particle_load& b) { return a.id < b.id; }))
+      throw invalid_argument("SPH-FEM penalty loads", "not sorted by id", "ascending particle ids");
+    loads_ = std::move(l);
+  }
+  /// The kinetic energy of the particles in contact at the last evaluation (J; the owned ones).
+  real energy_in_contact_J() const noexcept { return energy_in_contact_; }
 
   // The state: the particles in contact with their last force (by id) and the previous step.
   void save(io::checkpoint_writer& w, const std::string& p) const {
@@ -170,10 +206,6 @@ class SphFemPenalty {
   }
 
  private:
-  struct particle_load {
-    id_t id;
-    vec3 force_N;
-  };
   static constexpr auto fluid = static_cast<std::uint8_t>(sph::kind::fluid);
 
   // The body's surface indexed at its current positions; false when it has none.
@@ -187,10 +219,8 @@ class SphFemPenalty {
   // Calls fn(j, F) for every fluid particle j in contact, with its contact force F of t^n (the
   // header's law; touches_ holds its touches and touch_force_ their forces).
   // Changes no state but the surface index's scratch: stable_dt and before_step see the same forces.
-  template <class Sim, class Fn>
-  void each_contact(Sim& sim, Fn&& fn) {
-    auto& sph = sim.sph();
-    auto& fem = sim.fem();
+  template <class SPH, class FEM, class Fn>
+  void each_contact(SPH& sph, FEM& fem, Fn&& fn) {
     const real k = stiffness_N_m(sph), s = contact_radius_m(sph), dt_last = dt_prev_;
     const auto& P = std::as_const(sph.particles());
     const auto x = P.template span<awj::field::position<3>>();
@@ -233,7 +263,7 @@ class SphFemPenalty {
   std::vector<int> no_regions_;
   std::vector<particle_load> loads_, next_;  // the last evaluation's forces (by id); the one being made
   std::vector<vec3> touch_force_;              // each_contact: the force of each of touches_
-  real dt_prev_ = 0;
+  real dt_prev_ = 0, energy_in_contact_ = 0;
   vec3 force_water_ = vec3::Zero(), force_body_ = vec3::Zero();
   std::size_t contacts_ = 0;
   real max_overlap_ = 0;

@@ -88,18 +88,18 @@ std::vector<T> allgather_records(MPI_Comm comm, const std::vector<T>& mine) {
   return all;
 }
 
-/// The part of an FEM body's live surface a rank's grains can reach, as coupling::DemFemContact
-/// reads a body (FemSurfaceIndex's interface): faces with global node and element ids, the
-/// nodes' positions, velocities at t^n and masses by global node id; the reactions the contact
-/// puts on the nodes are recorded with the grain and their order within it, to be summed on the
-/// ranks holding the nodes. Per rank O(global nodes) of storage (positions, velocities, masses),
+/// The part of an FEM body's live surface a rank's grains (or water particles) can reach, as
+/// coupling::DemFemContact and coupling::SphFemPenalty read a body (FemSurfaceIndex's interface):
+/// faces with global node and element ids, the nodes' positions, velocities at t^n and masses by
+/// global node id; the reactions the contact puts on the nodes are recorded with the grain (the
+/// particle) and their order within it, to be summed on the ranks holding the nodes. Per rank O(global nodes) of storage (positions, velocities, masses),
 /// as the decomposition's set-up, which is given the whole mesh.
 class remote_surface {
  public:
   struct reaction {
     index_t node;       ///< global node id
-    id_t grain;         ///< the grain whose contact it is
-    std::int64_t order; ///< its place among the grain's reactions
+    id_t grain;         ///< the grain (or water particle) whose contact it is
+    std::int64_t order; ///< its place among that source's reactions
     double f[3];
   };
 
@@ -194,6 +194,7 @@ class remote_surface {
   }
   const std::vector<vec3>& positions() const noexcept { return x_; }
   vec3 velocity_at_time_m_s(index_t i) const { return v_[static_cast<std::size_t>(i)]; }
+  /// The reactions that follow are those of grain (or water particle) id.
   void begin_grain(id_t id) noexcept {
     grain_ = id;
     order_ = 0;
@@ -216,6 +217,109 @@ class remote_surface {
   id_t grain_ = 0;
   std::int64_t order_ = 0;
 };
+
+/// Each live exterior face of an element the rank owns, with its nodes' positions, velocities at
+/// t^n, masses and holders, to every rank whose box it meets (boxes: 7 doubles a rank, lo, hi and
+/// 1 when the box holds anything), packed into send (one buffer a rank).
+template <class FemD>
+void pack_surface_faces(FemD& fem, const std::vector<double>& boxes, std::vector<std::vector<unsigned char>>& send) {
+  auto& s = fem.solver();
+  const auto& x = s.positions();
+  const int size = static_cast<int>(boxes.size() / 7);
+  for (const auto& f : s.surface_faces()) {
+    if (!fem.owns_element(f.element)) continue;
+    vec3 lo = x[f.n[0]], hi = lo;
+    for (int j = 1; j < 4; ++j) lo = lo.cwiseMin(x[f.n[j]]), hi = hi.cwiseMax(x[f.n[j]]);
+    int local = -1;
+    const auto& c = s.conn(f.element);
+    for (int k = 0; k < 6 && local < 0; ++k) {
+      bool same = true;
+      for (int j = 0; j < 4; ++j) same = same && c[static_cast<std::size_t>(fem::hex_faces[k][j])] == f.n[static_cast<std::size_t>(j)];
+      if (same) local = k;
+    }
+    for (int q = 0; q < size; ++q) {
+      const double* b = &boxes[static_cast<std::size_t>(7 * q)];
+      if (b[6] == 0) continue;
+      bool meets = true;
+      for (int a = 0; a < 3; ++a) meets = meets && hi[a] >= b[a] && lo[a] <= b[3 + a];
+      if (!meets) continue;
+      auto& out = send[static_cast<std::size_t>(q)];
+      put(out, fem.global_element(f.element));
+      put(out, static_cast<std::int32_t>(local));
+      for (int j = 0; j < 4; ++j) {
+        const index_t i = f.n[static_cast<std::size_t>(j)];
+        put(out, fem.global_node(i));
+        put(out, x[i]);
+        put(out, s.velocity_at_time_m_s(i));
+        put(out, s.nodal_masses()[i]);
+        const auto h = fem.node_holders(i);
+        put(out, static_cast<std::int32_t>(h.size()));
+        for (int r : h) put(out, static_cast<std::int32_t>(r));
+      }
+    }
+  }
+}
+/// The faces pack_surface_faces sent this rank (got, with the exchange's counts and displacements
+/// in bytes) as surf, reset first; returns how many came from other ranks.
+template <class FemD>
+long long unpack_surface_faces(FemD& fem, remote_surface& surf, const std::vector<unsigned char>& got, const std::vector<int>& counts,
+                               const std::vector<int>& displs, int rank) {
+  surf.reset(fem.global_node_count(), fem.global_element_count());
+  long long remote = 0;
+  std::vector<int> h;
+  for (std::size_t p = 0; p < counts.size(); ++p) {
+    const unsigned char* at = got.data() + displs[p];
+    const unsigned char* end = at + counts[p];
+    while (at < end) {
+      const auto e = take<index_t>(at);
+      const auto local = take<std::int32_t>(at);
+      std::array<index_t, 4> n;
+      for (int j = 0; j < 4; ++j) {
+        n[static_cast<std::size_t>(j)] = take<index_t>(at);
+        const auto xx = take<vec3>(at);
+        const auto vv = take<vec3>(at);
+        const auto mm = take<real>(at);
+        const auto nh = take<std::int32_t>(at);
+        h.resize(static_cast<std::size_t>(nh));
+        for (auto& r : h) r = take<std::int32_t>(at);
+        surf.set_node(n[static_cast<std::size_t>(j)], xx, vv, mm);
+        surf.set_holders(n[static_cast<std::size_t>(j)], h.data(), h.size());
+      }
+      if (local < 0) throw mpi_error("awj: FEM surface face of element " + std::to_string(e) + " not found on its element");
+      surf.add_face(e, local, n);
+      if (static_cast<int>(p) != rank) ++remote;
+    }
+  }
+  surf.finish();
+  return remote;
+}
+/// surf's reactions to every rank holding their node, added there with add_coupling_force in
+/// the order (node, source id, order within the source): the order of a one-rank run that adds
+/// them source by source in id order. Returns how many went to other ranks. Collective.
+template <class FemD>
+long long route_reactions(MPI_Comm comm, FemD& fem, const remote_surface& surf) {
+  using reaction = remote_surface::reaction;
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  long long remote = 0;
+  std::vector<std::vector<unsigned char>> send(static_cast<std::size_t>(size));
+  for (const auto& rc : surf.reactions()) {
+    const auto [r, n] = surf.holders(rc.node);
+    for (std::size_t k = 0; k < n; ++k) {
+      put(send[static_cast<std::size_t>(r[k])], rc);
+      if (r[k] != rank) ++remote;
+    }
+  }
+  std::vector<int> counts, displs;
+  const std::vector<unsigned char> back = exchange_bytes(comm, send, counts, displs);
+  std::vector<reaction> in(back.size() / sizeof(reaction));
+  if (!in.empty()) std::memcpy(static_cast<void*>(in.data()), back.data(), back.size());
+  std::sort(in.begin(), in.end(), [](const reaction& a, const reaction& b) { return std::tie(a.node, a.grain, a.order) < std::tie(b.node, b.grain, b.order); });
+  auto& s = fem.solver();
+  for (const reaction& rc : in) s.add_coupling_force(fem.local_node(rc.node), vec3(rc.f[0], rc.f[1], rc.f[2]));
+  return remote;
+}
 
 }  // namespace detail
 
@@ -280,7 +384,7 @@ class DemFemContactDecomposition {
     // the owned live faces to the ranks whose box they meet
     std::vector<std::vector<unsigned char>> send(static_cast<std::size_t>(size_));
     try {
-      pack_faces(boxes, send);
+      detail::pack_surface_faces(fem_, boxes, send);
     } catch (const std::exception& e) {
       failure = failure_of(e);
     }
@@ -288,7 +392,7 @@ class DemFemContactDecomposition {
     const std::vector<unsigned char> got = detail::exchange_bytes(comm_, send, counts, displs);
     if (failure.empty()) {
       try {
-        unpack_faces(got, counts, displs);
+        remote_faces_ += detail::unpack_surface_faces(fem_, surf_, got, counts, displs, rank_);
         c_.evaluate_step(dem_.solver(), surf_, dt_s, time_, steps_, dem_.owned().data());
       } catch (const std::exception& e) {
         failure = failure_of(e);
@@ -296,20 +400,7 @@ class DemFemContactDecomposition {
     }
     detail::raise_everywhere(comm_, failure);
     // the reactions to every rank holding their node, summed there in the serial order
-    for (auto& b : send) b.clear();
-    for (const auto& rc : surf_.reactions()) {
-      const auto [r, n] = surf_.holders(rc.node);
-      for (std::size_t k = 0; k < n; ++k) {
-        detail::put(send[static_cast<std::size_t>(r[k])], rc);
-        if (r[k] != rank_) ++remote_reactions_;
-      }
-    }
-    const std::vector<unsigned char> back = detail::exchange_bytes(comm_, send, counts, displs);
-    std::vector<reaction> in(back.size() / sizeof(reaction));
-    if (!in.empty()) std::memcpy(static_cast<void*>(in.data()), back.data(), back.size());
-    std::sort(in.begin(), in.end(), [](const reaction& a, const reaction& b) { return std::tie(a.node, a.grain, a.order) < std::tie(b.node, b.grain, b.order); });
-    auto& s = fem_.solver();
-    for (const reaction& rc : in) s.add_coupling_force(fem_.local_node(rc.node), vec3(rc.f[0], rc.f[1], rc.f[2]));
+    remote_reactions_ += detail::route_reactions(comm_, fem_, surf_);
     dem_.step(dt_s);
     fem_.step(dt_s);
     time_ += dt_s;
@@ -364,7 +455,6 @@ class DemFemContactDecomposition {
   long long remote_reactions() const noexcept { return remote_reactions_; }
 
  private:
-  using reaction = detail::remote_surface::reaction;
   static void add(double* v, const vec3& p) {
     v[0] += p[0], v[1] += p[1], v[2] += p[2];
     v[3] += p.cwiseAbs().sum();
@@ -402,72 +492,6 @@ class DemFemContactDecomposition {
       return std::numeric_limits<real>::infinity();
     const real mred = k.m * gmn / (k.m + gmn);
     return c_.options().dt_fraction * c_.law().contact_time_s(k.r, mred, dem_.solver().options().max_impact_speed_m_s);
-  }
-
-  /// Each owned live face, with its nodes' states and holders, to the ranks whose grain box it meets.
-  void pack_faces(const std::vector<double>& boxes, std::vector<std::vector<unsigned char>>& send) {
-    auto& s = fem_.solver();
-    const auto& x = s.positions();
-    for (const auto& f : s.surface_faces()) {
-      if (!fem_.owns_element(f.element)) continue;
-      vec3 lo = x[f.n[0]], hi = lo;
-      for (int j = 1; j < 4; ++j) lo = lo.cwiseMin(x[f.n[j]]), hi = hi.cwiseMax(x[f.n[j]]);
-      int local = -1;
-      const auto& c = s.conn(f.element);
-      for (int k = 0; k < 6 && local < 0; ++k) {
-        bool same = true;
-        for (int j = 0; j < 4; ++j) same = same && c[static_cast<std::size_t>(fem::hex_faces[k][j])] == f.n[static_cast<std::size_t>(j)];
-        if (same) local = k;
-      }
-      for (int q = 0; q < size_; ++q) {
-        const double* b = &boxes[static_cast<std::size_t>(7 * q)];
-        if (b[6] == 0) continue;
-        bool meets = true;
-        for (int a = 0; a < 3; ++a) meets = meets && hi[a] >= b[a] && lo[a] <= b[3 + a];
-        if (!meets) continue;
-        auto& out = send[static_cast<std::size_t>(q)];
-        detail::put(out, fem_.global_element(f.element));
-        detail::put(out, static_cast<std::int32_t>(local));
-        for (int j = 0; j < 4; ++j) {
-          const index_t i = f.n[static_cast<std::size_t>(j)];
-          detail::put(out, fem_.global_node(i));
-          detail::put(out, x[i]);
-          detail::put(out, s.velocity_at_time_m_s(i));
-          detail::put(out, s.nodal_masses()[i]);
-          const auto h = fem_.node_holders(i);
-          detail::put(out, static_cast<std::int32_t>(h.size()));
-          for (int r : h) detail::put(out, static_cast<std::int32_t>(r));
-        }
-      }
-    }
-  }
-  void unpack_faces(const std::vector<unsigned char>& got, const std::vector<int>& counts, const std::vector<int>& displs) {
-    surf_.reset(fem_.global_node_count(), fem_.global_element_count());
-    std::vector<int> h;
-    for (int p = 0; p < size_; ++p) {
-      const unsigned char* at = got.data() + displs[static_cast<std::size_t>(p)];
-      const unsigned char* end = at + counts[static_cast<std::size_t>(p)];
-      while (at < end) {
-        const auto e = detail::take<index_t>(at);
-        const auto local = detail::take<std::int32_t>(at);
-        std::array<index_t, 4> n;
-        for (int j = 0; j < 4; ++j) {
-          n[static_cast<std::size_t>(j)] = detail::take<index_t>(at);
-          const auto xx = detail::take<vec3>(at);
-          const auto vv = detail::take<vec3>(at);
-          const auto mm = detail::take<real>(at);
-          const auto nh = detail::take<std::int32_t>(at);
-          h.resize(static_cast<std::size_t>(nh));
-          for (auto& r : h) r = detail::take<std::int32_t>(at);
-          surf_.set_node(n[static_cast<std::size_t>(j)], xx, vv, mm);
-          surf_.set_holders(n[static_cast<std::size_t>(j)], h.data(), h.size());
-        }
-        if (local < 0) throw mpi_error("awj: FEM surface face of element " + std::to_string(e) + " not found on its element");
-        surf_.add_face(e, local, n);
-        if (p != rank_) ++remote_faces_;
-      }
-    }
-    surf_.finish();
   }
 
   /// After a DEM layer build: each rank keeps the contact memory of the grains it owns after it.
