@@ -243,9 +243,9 @@ if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)
     awj_mpi_test(test_mpi_sph_dem mpi/sph_dem.cpp
                  "SPH-DEM drag across ranks gives the serial run to round-off and conserves momentum" awj_zoltan)
     awj_mpi_test(test_mpi_sph_dem_penalty mpi/sph_dem_penalty.cpp
-                 "SPH-DEM penalty across ranks gives the serial run to round-off and returns every reaction" awj_zoltan)
+                 "SPH-DEM penalty across ranks gives the serial run to round-off and returns every reaction and refuses bad input" awj_zoltan)
     awj_mpi_test(test_mpi_sph_fem_penalty mpi/sph_fem_penalty.cpp
-                 "SPH-FEM penalty across ranks gives the serial run to round-off and returns every reaction" awj_zoltan)
+                 "SPH-FEM penalty across ranks gives the serial run to round-off and returns every reaction and refuses bad input" awj_zoltan)
     awj_mpi_test(test_mpi_sph mpi/sph.cpp
                  "SPH across ranks gives the serial run to round-off with mass and momentum conserved and restarts on another rank count" awj_zoltan)
   endif()

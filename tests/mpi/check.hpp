@@ -1,12 +1,14 @@
 // tests/mpi/check.hpp: what every MPI test program shares: a failure count that the program's
-// exit status reports, bit-for-bit comparisons, a compact number format, and a random sequence
-// that is the same on every rank.
+// exit status reports, bit-for-bit comparisons, a compact number format, a random sequence that
+// is the same on every rank, and the message of a refused call.
 #pragma once
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 
+#include <awj/core/errors.hpp>
 #include <awj/core/types.hpp>
 
 namespace awj_mpi_test {
@@ -24,6 +26,22 @@ inline std::string sci(double x) {
   char t[32];
   std::snprintf(t, sizeof t, "%.3e", x);
   return t;
+}
+/// The message of the awj::invalid_argument f() throws ("" when it throws none).
+template <class F>
+std::string invalid_argument_of(F&& f) {
+  try {
+    f();
+  } catch (const awj::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+/// Every part of `parts` is in msg.
+inline bool names_all(const std::string& msg, std::initializer_list<const char*> parts) {
+  for (const char* p : parts)
+    if (msg.find(p) == std::string::npos) return false;
+  return true;
 }
 struct lcg {  // 64-bit LCG (Knuth's MMIX constants), top 53 bits: the same numbers on every rank
   std::uint64_t s;

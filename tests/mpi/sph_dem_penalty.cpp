@@ -18,7 +18,10 @@
 //   (4 k + n) eps S after k steps (n terms, S = sum |m v|: each step rounds each velocity a few
 //   times, each by at most eps/2 |m v|, and the sums add n eps S; Higham 2002, "Accuracy and
 //   stability of numerical algorithms", eq. 4.4), while the grains' momentum change is more than
-//   1e6 times that bound: a reaction not returned to the particle's owner, or returned twice, fails.
+//   1e6 times that bound: a reaction not returned to the particle's owner, or returned twice, fails;
+// - a coupling made before the water's or the grains' distribute(), a zero or NaN step and (on several ranks)
+//   steps that differ between the ranks are refused on every rank as awj::invalid_argument naming
+//   the parameter, its value and its range, and the coupling steps afterwards.
 #include <awj/coupling/sph_dem_penalty.hpp>
 #include <awj/dem.hpp>
 #include <awj/mpi/dem.hpp>
@@ -251,6 +254,35 @@ int main(int argc, char** argv) {
                 sci(bound_vw).c_str(), sci(dxw).c_str(), sci(spread_xw).c_str(), sci(bound_xw).c_str(), sci(dvg).c_str(), sci(spread_vg).c_str(),
                 sci(bound_vg).c_str(), sci(dxg).c_str(), sci(spread_xg).c_str(), sci(bound_xg).c_str(), sci(moved).c_str(), sci(grains_dp).c_str(),
                 sci(drift).c_str(), sci(bound_at).c_str());
+  }
+
+  // ---- bad input: refused on every rank by name, value and range ----
+  {
+    Water w1 = water(25);
+    if (rank == 0) fill_water(w1);
+    SphD s1(world, w1);
+    Grains g1 = grains();
+    if (rank == 0) fill_grains(g1);
+    DemD d1(world, g1);
+    const std::string early = invalid_argument_of([&] { Coupled bad(world, s1, d1, coupling::SphDemPenalty{}); });
+    expect(names_all(early, {"layer_builds() of the water decomposition", "= 0", "distribute()"}), "a coupling before the water's distribute() is refused by name: '" + early + "'");
+    s1.distribute();
+    const std::string early_g = invalid_argument_of([&] { Coupled bad(world, s1, d1, coupling::SphDemPenalty{}); });
+    expect(names_all(early_g, {"layer_builds() of the grain decomposition", "= 0", "distribute()"}), "a coupling before the grains' distribute() is refused by name: '" + early_g + "'");
+    d1.distribute();
+    Coupled c1(world, s1, d1, coupling::SphDemPenalty{});
+    const std::string zero = invalid_argument_of([&] { c1.step(0.0); });
+    expect(names_all(zero, {"dt_s", "0", "finite and > 0"}), "a zero step is refused by name: '" + zero + "'");
+    const std::string nan = invalid_argument_of([&] { c1.step(std::numeric_limits<real>::quiet_NaN()); });
+    expect(names_all(nan, {"dt_s", "nan", "finite and > 0"}), "a NaN step is refused by name: '" + nan + "'");
+    if (size > 1) {
+      const std::string split = invalid_argument_of([&] { c1.step(rank == 0 ? 1e-8 : 2e-8); });
+      expect(names_all(split, {"dt_s", "the same on every rank"}), "steps that differ between the ranks are refused: '" + split + "'");
+    }
+    expect(c1.steps() == 0, "a refused step leaves the coupling where it was");
+    const real dt1 = 0.5 * c1.stable_dt();
+    expect(c1.step(dt1) == dt1 && c1.steps() == 1, "the coupling steps after the refusals");
+    if (rank == 0) std::printf("refused: '%s'; '%s'; '%s'; '%s'\n", early.c_str(), early_g.c_str(), zero.c_str(), nan.c_str());
   }
 
   int all = 0;

@@ -22,7 +22,10 @@
 //   of numerical algorithms", eq. 4.4), while the body's momentum change is more than 1e6 times
 //   that bound: a reaction not returned to the nodes' holders, or given twice, fails;
 // - a water particle placed past the block's surface is raised on every rank as awj::mpi_error
-//   naming the rank and the particle, before any phase steps.
+//   naming the rank and the particle, before any phase steps;
+// - a coupling made before the water's distribute(), a negative or infinite step and (on several
+//   ranks) steps that differ between the ranks are refused on every rank as awj::invalid_argument
+//   naming the parameter, its value and its range, and the coupling steps afterwards.
 #include <awj/coupling/sph_fem_penalty.hpp>
 #include <awj/fem.hpp>
 #include <awj/mpi/fem.hpp>
@@ -245,6 +248,30 @@ int main(int argc, char** argv) {
     expect(msg.find("rank ") != std::string::npos && msg.find(id) != std::string::npos && msg.find("overlap") != std::string::npos,
            "the sunk particle is raised on every rank with the rank: '" + msg + "'");
     if (rank == 0) std::printf("a water particle past the surface: %s\n", msg.c_str());
+  }
+
+  // ---- bad input: refused on every rank by name, value and range ----
+  {
+    Water w1 = water(25);
+    if (rank == 0) fill_water(w1);
+    SphD s1(world, w1);
+    FemD f1(world, block(), model(), bulk(), HG{}, fem::NoDamage{}, body_options());
+    const std::string early = invalid_argument_of([&] { Coupled bad(world, s1, f1, coupling::SphFemPenalty{}); });
+    expect(names_all(early, {"layer_builds() of the water decomposition", "= 0", "distribute()"}), "a coupling before the water's distribute() is refused by name: '" + early + "'");
+    s1.distribute();
+    Coupled c1(world, s1, f1, coupling::SphFemPenalty{});
+    const std::string neg = invalid_argument_of([&] { c1.step(-1e-9); });
+    expect(names_all(neg, {"dt_s", "-1e-09", "finite and > 0"}), "a negative step is refused by name: '" + neg + "'");
+    const std::string inf = invalid_argument_of([&] { c1.step(std::numeric_limits<real>::infinity()); });
+    expect(names_all(inf, {"dt_s", "inf", "finite and > 0"}), "an infinite step is refused by name: '" + inf + "'");
+    if (size > 1) {
+      const std::string split = invalid_argument_of([&] { c1.step(rank == size - 1 ? 1e-9 : 2e-9); });
+      expect(names_all(split, {"dt_s", "the same on every rank"}), "steps that differ between the ranks are refused: '" + split + "'");
+    }
+    expect(c1.steps() == 0, "a refused step leaves the coupling where it was");
+    const real dt1 = 0.5 * c1.stable_dt();
+    expect(c1.step(dt1) == dt1 && c1.steps() == 1, "the coupling steps after the refusals");
+    if (rank == 0) std::printf("refused: '%s'; '%s'; '%s'\n", early.c_str(), neg.c_str(), inf.c_str());
   }
 
   int all = 0;

@@ -44,6 +44,7 @@
 
 #include "../core/errors.hpp"
 #include "../coupling/sph_dem_penalty.hpp"
+#include "checks.hpp"
 #include "exchange.hpp"
 #include "sph_dem.hpp"
 
@@ -61,6 +62,8 @@ class SphDemPenaltyDecomposition {
       : comm_(comm), sph_(water), dem_(grains), c_(std::move(penalty)), x_(water.solver()) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
+    detail::require_distributed(comm_, water.layer_builds(), "the water decomposition");
+    detail::require_distributed(comm_, grains.layer_builds(), "the grain decomposition");
   }
   SphDemPenaltyDecomposition(const SphDemPenaltyDecomposition&) = delete;
   SphDemPenaltyDecomposition& operator=(const SphDemPenaltyDecomposition&) = delete;
@@ -79,7 +82,7 @@ class SphDemPenaltyDecomposition {
   real step() { return step(stable_dt()); }
   /// One step of dt_s: the penalty of t^n, then the water and the grains. Collective.
   real step(real dt_s) {
-    if (!(std::isfinite(dt_s) && dt_s > 0)) throw instability_error(steps_, time_, "SPH-DEM penalty across ranks", "step", dt_s, "finite and > 0");
+    detail::require_common_step(comm_, dt_s);
     const real s = c_.contact_radius_m(sph_.solver());
     const auto r = std::as_const(dem_.solver().grains()).template span<awj::field::radius>();
     x_.gather(comm_, sph_, detail::owned_grain_boxes(comm_, dem_, [&](std::size_t i) { return r[i] + s; }));

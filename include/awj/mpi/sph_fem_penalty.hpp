@@ -56,6 +56,7 @@
 #include "../core/errors.hpp"
 #include "../coupling/sph_fem_penalty.hpp"
 #include "dem_fem.hpp"
+#include "checks.hpp"
 #include "exchange.hpp"
 #include "sph_dem.hpp"
 
@@ -73,6 +74,7 @@ class SphFemPenaltyDecomposition {
       : comm_(comm), sph_(water), fem_(body), c_(std::move(penalty)), layers_seen_(water.layer_builds()) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
+    detail::require_distributed(comm_, water.layer_builds(), "the water decomposition");
   }
   SphFemPenaltyDecomposition(const SphFemPenaltyDecomposition&) = delete;
   SphFemPenaltyDecomposition& operator=(const SphFemPenaltyDecomposition&) = delete;
@@ -110,7 +112,7 @@ class SphFemPenaltyDecomposition {
   /// One step of dt_s (the same on every rank): the contact of t^n, then the water and the body.
   /// Collective.
   real step(real dt_s) {
-    if (!(std::isfinite(dt_s) && dt_s > 0)) throw instability_error(steps_, time_, "SPH-FEM penalty across ranks", "step", dt_s, "finite and > 0");
+    detail::require_common_step(comm_, dt_s);
     if (sph_.layer_builds() != layers_seen_) follow_particles();
     std::string failure = exchange_faces();
     if (failure.empty()) {
