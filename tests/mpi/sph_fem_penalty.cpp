@@ -1,22 +1,28 @@
 // mpi: SPH water against an FEM body across ranks (awj::mpi::SphFemPenaltyDecomposition) on 1, 2
 // and 3 ranks, against the one-rank awj::Simulation of the same scene (coupling::SphFemPenalty
 // between an sph::Solver and an fem::Solver, stepped alone on rank 0) as the reference:
-// - a water block (8 x 8 x 6 particles of 50 um, 10, 5 and -60 m/s) strikes a free steel block
-//   (16 x 16 x 4 hexahedra of 50 um, linear elastic, no constraint, no gravity) obliquely, the
-//   scene of tests/unit/coupling/test_sph_fem.cpp, 150 steps of a fixed dt (half the initial
-//   global stable step, the same in every run; every step it is checked to stay below the
-//   decomposition's stable_dt());
+// - a water block (12 x 6 x 4 particles of 50 um at 250, 10 and -40 m/s) strikes a free steel
+//   block (16 x 16 x 4 hexahedra of 50 um, linear elastic, no constraint, no gravity; the oblique
+//   impact of tests/unit/coupling/test_sph_fem.cpp) and slides along it across the water's cuts,
+//   150 steps of a fixed dt (half the initial global stable step, the same in every run; every
+//   step it is checked to stay below the decomposition's stable_dt()). The water's cuts are kept
+//   and its ghost skin is thin, so its layer is built again every few steps and particles in
+//   contact become ghosts of ranks that did not hold them (their contact memory must follow);
 // - every water particle's and node's velocity and position agree with the serial run's within
-//   4 times the difference between the serial run and the serial run with the water's store
-//   reordered at other steps (the same kind of perturbation, a sum in another order: the SPH's
-//   pair sums and the nodes' coupling forces, summed in the particles' store order by the serial
-//   coupling and in particle-id order across ranks; and the flow's own amplification of it),
-//   plus the rounding of one value (eps |v|, eps |x|);
-// - the decomposition's stable_dt() agrees with the serial run's within 4 times the serial runs'
-//   difference plus 4 eps of it (it is a maximum of smooth functions of states that agree to
-//   round-off);
-// - on 2 and 3 ranks faces go to other ranks' water and reactions to other ranks' nodes, and the
-//   water's layer is built again (its contact memory then follows the particles);
+//   4 times the largest difference between the serial run and the serial runs with the water's
+//   store in other orders (reordered every step, every 7 steps, and the particles added in
+//   reverse order): the same kind of perturbation, every sum in another order (the SPH's pair
+//   sums, and the nodes' coupling forces, summed in the particles' store order by the serial
+//   coupling and in particle-id order across ranks) with the flow's own amplification of it,
+//   plus the rounding of one value (eps |v|, eps |x|). The measured differences are 0.5 to 1.1
+//   of that spread (docs/mpi.md); 4 is the allowance for the decomposition's perturbation being
+//   larger than the references';
+// - after every step every ghost copy's velocity is its owner's bit for bit (the contact kicks
+//   every copy alike, from the owner's memory);
+// - the decomposition's stable_dt() is the same on every rank and within 1e-12 of the serial
+//   run's, the precision to which sph::Solver::step takes a step as its stable step (it is a
+//   minimum of functions of states that agree to round-off);
+// - on 2 and 3 ranks faces go to other ranks' water and reactions to other ranks' nodes;
 // - at every step the body's momentum change is minus the water's within the round-off bound
 //   (4 k + n) eps S after k steps (n terms, S = sum |m v|; Higham 2002, "Accuracy and stability
 //   of numerical algorithms", eq. 4.4), while the body's momentum change is more than 1e6 times
@@ -40,6 +46,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -57,8 +64,8 @@ using FemD = mpi::FemDecomposition<Model, eos::LinearBulk, HG>;
 using Coupled = mpi::SphFemPenaltyDecomposition<SphD, FemD>;
 
 constexpr real dx = 50e-6, rho_w = 1000, c0 = 1480, E_s = 210e9, nu_s = 0.30, rho_s = 7850, h_el = 50e-6;
-constexpr int n = 8, nz = 6;
-const vec3 v_water(10, 5, -60);
+constexpr int nx = 12, ny = 6, nz = 4, n_water = nx * ny * nz;
+const vec3 v_water(250, 10, -40);
 
 Water water(int reorder_every) {
   sph::solver_options<3> s;
@@ -68,16 +75,18 @@ Water water(int reorder_every) {
   s.reorder_every = reorder_every;
   return Water({}, eos::Tait(rho_w, c0), sph::MolteniColagrossi2009(0.1), s);
 }
-// the block of water over the steel block's centre, its lowest layer 0.6 dx above z = 0 (the
-// contact begins at s = dx / 2); inside: one particle 0.2 dx below the surface
-void fill_water(Water& w, bool inside = false) {
-  const real x0 = 0.5 * (16 * h_el - n * dx);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < nz; ++k) {
-        const bool sunk = inside && i == n - 1 && j == n - 1 && k == 0;
-        w.add_fluid_particle(vec3(x0 + (i + 0.5) * dx, x0 + (j + 0.5) * dx, sunk ? -0.2 * dx : 0.6 * dx + k * dx), v_water);
-      }
+// the block of water over the steel block, its lowest layer 0.6 dx above z = 0 (the contact
+// begins at s = dx / 2); inside: one particle 0.2 dx below the surface. The particle of lattice
+// index q = (i ny + j) nz + k gets id q, or N - 1 - q when added in reverse order (reversed: the
+// same particles, every store and pair sum in another order).
+void fill_water(Water& w, bool inside = false, bool reversed = false) {
+  const real x0 = 0.1 * 16 * h_el, y0 = 0.5 * (16 * h_el - ny * dx);
+  for (int q0 = 0; q0 < n_water; ++q0) {
+    const int q = reversed ? n_water - 1 - q0 : q0;
+    const int i = q / (ny * nz), j = (q / nz) % ny, k = q % nz;
+    const bool sunk = inside && i == nx - 1 && j == ny - 1 && k == 0;
+    w.add_fluid_particle(vec3(x0 + (i + 0.5) * dx, y0 + (j + 0.5) * dx, sunk ? -0.2 * dx : 0.6 * dx + k * dx), v_water);
+  }
 }
 fem::hex_mesh block() { return fem::box_mesh(vec3(0, 0, -4 * h_el), vec3(16 * h_el, 16 * h_el, 4 * h_el), {16, 16, 4}); }
 // the water's point loads are under-resolved on the elements as the grains' are: the hourglass
@@ -92,25 +101,57 @@ eos::LinearBulk bulk() { return eos::LinearBulk::from_E_nu(rho_s, E_s, nu_s); }
 Body plate() { return Body(block(), model(), bulk(), HG{}, fem::NoDamage{}, body_options()); }
 
 using Sim = Simulation<Water, none, Body, coupling::SphFemPenalty>;
-Sim serial(int reorder_every) {
+Sim serial(int reorder_every, bool reversed = false) {
   Water w = water(reorder_every);
-  fill_water(w);
+  fill_water(w, false, reversed);
   return Sim(std::move(w), none{}, plate(), coupling::SphFemPenalty{});
 }
 struct state {
   std::vector<vec3> xw, vw, xn, vn;  // water by id, nodes by index
 };
-state of(Sim& s) {
+state of(Sim& s, bool reversed = false) {
   state out;
   const auto ids = s.sph().ids();
   out.xw.resize(ids.size()), out.vw.resize(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    out.xw[static_cast<std::size_t>(ids[i])] = s.sph().positions()[i];
-    out.vw[static_cast<std::size_t>(ids[i])] = s.sph().velocities()[i];
+    const std::size_t q = reversed ? ids.size() - 1 - static_cast<std::size_t>(ids[i]) : static_cast<std::size_t>(ids[i]);
+    out.xw[q] = s.sph().positions()[i];
+    out.vw[q] = s.sph().velocities()[i];
   }
   out.xn.assign(s.fem().positions().begin(), s.fem().positions().end());
   out.vn.assign(s.fem().velocities().begin(), s.fem().velocities().end());
   return out;
+}
+// The ghost copies whose velocity is not their owner's bit for bit (on rank 0; elsewhere 0): the
+// contact kicks every copy of a particle alike. Collective.
+long long ghosts_apart(MPI_Comm comm, SphD& d) {
+  struct row {
+    awj::id_t id;
+    std::int32_t owned;
+    double v[3];
+  };
+  std::vector<row> mine;
+  const auto& s = d.solver();
+  for (std::size_t j = 0; j < s.size(); ++j)
+    mine.push_back({s.ids()[j], static_cast<std::int32_t>(d.owned()[j]), {s.velocities()[j][0], s.velocities()[j][1], s.velocities()[j][2]}});
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int nb = static_cast<int>(mine.size() * sizeof(row));
+  std::vector<int> counts(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+  MPI_Gather(&nb, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  int total = 0;
+  if (rank == 0)
+    for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
+  std::vector<row> all(static_cast<std::size_t>(total) / sizeof(row));
+  MPI_Gatherv(mine.data(), nb, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm);
+  std::vector<const row*> owner(all.size(), nullptr);
+  for (const row& r : all)
+    if (r.owned) owner.at(static_cast<std::size_t>(r.id)) = &r;
+  long long apart = 0;
+  for (const row& r : all)
+    if (!r.owned && std::memcmp(r.v, owner.at(static_cast<std::size_t>(r.id))->v, sizeof r.v) != 0) ++apart;
+  return apart;
 }
 double largest(const std::vector<vec3>& a, const std::vector<vec3>& b) {
   double d = 0;
@@ -131,14 +172,20 @@ int main(int argc, char** argv) {
   {
     Water ws = water(25);
     if (rank == 0) fill_water(ws);
-    SphD sd(world, ws);
+    // a thin ghost skin and the first cuts kept: the water's layer is built again every few steps
+    // and the sliding water crosses the cuts, so particles in contact change ranks and become
+    // ghosts of ranks that did not hold them (their contact memory must follow them)
+    mpi::sph_options so;
+    so.ghost_skin = 0.05;
+    so.rebalance_threshold = std::numeric_limits<real>::infinity();
+    SphD sd(world, ws, so);
     sd.distribute();
     FemD fd(world, block(), model(), bulk(), HG{}, fem::NoDamage{}, body_options());
     Coupled c(world, sd, fd, coupling::SphFemPenalty{});
     // the references, stepped alongside on rank 0 for the stable steps: the serial run and three
     // with the water's store reordered at other steps (every 1, 3 and 7 steps)
-    Sim a = serial(25), b1 = serial(1), b3 = serial(3), b7 = serial(7);
-    Sim* bs[3] = {&b1, &b3, &b7};
+    Sim a = serial(25), b1 = serial(1), b7 = serial(7), br = serial(25, true);
+    Sim* bs[3] = {&b1, &b7, &br};
     const real dt = 0.5 * c.stable_dt();
     a.set_max_dt(dt);
     for (Sim* b : bs) b->set_max_dt(dt);
@@ -146,9 +193,9 @@ int main(int argc, char** argv) {
     real scale = m0.water_scale_kg_m_s + m0.body_scale_kg_m_s, worst_ratio = 0, drift = 0, bound_at = 0, body_dp = 0;
     real dt_rel = 0, dt_min = std::numeric_limits<real>::infinity();
     long long dt_split = 0;
-    long long touched = 0, contacts = 0;
+    long long touched = 0, contacts = 0, ghost_steps = 0;
     real overlap = 0;
-    const real terms = static_cast<real>(n * n * nz + fd.global_node_count());
+    const real terms = static_cast<real>(n_water + fd.global_node_count());
     for (int k = 0; k < steps; ++k) {
       const real dt_c = c.stable_dt();
       double lo = dt_c, hi = dt_c;
@@ -180,6 +227,7 @@ int main(int argc, char** argv) {
       const real miss = (dw + db).norm();
       if (miss / bound >= worst_ratio) worst_ratio = miss / bound, drift = miss, bound_at = bound;
       body_dp = std::max(body_dp, db.norm());
+      ghost_steps += ghosts_apart(world, sd) > 0 ? 1 : 0;
       expect(miss <= bound, "step " + std::to_string(k) + ": the body's momentum change " + sci(db.norm()) + " misses minus the water's " +
                                 sci(dw.norm()) + " by " + sci(miss) + " kg m/s, above its bound " + sci(bound));
     }
@@ -193,7 +241,7 @@ int main(int argc, char** argv) {
       const state sa = of(a);
       double svw = 0, sxw = 0, svn = 0, sxn = 0;  // the largest difference of a reordered run
       for (Sim* b : bs) {
-        const state sb = of(*b);
+        const state sb = of(*b, b == &br);
         svw = std::max(svw, largest(sa.vw, sb.vw)), sxw = std::max(sxw, largest(sa.xw, sb.xw));
         svn = std::max(svn, largest(sa.vn, sb.vn)), sxn = std::max(sxn, largest(sa.xn, sb.xn));
       }
@@ -210,6 +258,7 @@ int main(int argc, char** argv) {
       expect(dvn <= bvn, "node velocities " + sci(dvn) + " m/s from the serial run (bound " + sci(bvn) + ")");
       expect(dxn <= bxn, "node positions " + sci(dxn) + " m from the serial run (bound " + sci(bxn) + ")");
       expect(dt_split == 0, std::to_string(dt_split) + " stable steps differ between the ranks");
+      expect(ghost_steps == 0, "in " + std::to_string(ghost_steps) + " steps some ghost copy's velocity was not its owner's bit for bit");
       expect(touched > 50, "the water was in contact for " + std::to_string(touched) + " steps (the impact must be resolved over many)");
       expect(overlap < 1, "largest overlap / s " + sci(overlap) + " (below 1: no centre reaches the surface)");
       expect(body_dp > 1e6 * bound_at, "the body's momentum changed by " + sci(body_dp) + " kg m/s, not far above the round-off bound " + sci(bound_at));
@@ -244,7 +293,7 @@ int main(int argc, char** argv) {
     } catch (const mpi_error& e) {
       msg = e.what();
     }
-    const std::string id = "water particle id " + std::to_string((n - 1) * n * nz + (n - 1) * nz);
+    const std::string id = "water particle id " + std::to_string((nx - 1) * ny * nz + (ny - 1) * nz);
     expect(msg.find("rank ") != std::string::npos && msg.find(id) != std::string::npos && msg.find("overlap") != std::string::npos,
            "the sunk particle is raised on every rank with the rank: '" + msg + "'");
     if (rank == 0) std::printf("a water particle past the surface: %s\n", msg.c_str());

@@ -25,8 +25,9 @@
 // owners' kinetic energy in contact summed over the ranks. Then the water steps and the body.
 // The contact's memory (each particle's last force, for the law's velocity of t^n) is kept per
 // rank for the particles it holds; after every SPH layer build (the only time particles change
-// ranks or become ghosts) each rank keeps the entries of the particles it holds from the union of
-// all ranks' (MPI_Allgatherv; one entry per particle in contact).
+// ranks or become ghosts) each rank takes the entries of the particles it holds from their
+// owners' (MPI_Allgatherv; one entry per particle in contact), so every copy of a particle is
+// kicked from its owner's memory and state alike.
 // The step bound (stable_dt): the water's, the body's and the contact's, the last as
 // SphFemPenalty::stable_dt gives it for the whole scene: dt_fraction of the lightest fluid
 // particle's period on the spring (the minimum over the ranks) and the SPH's acoustic limit with
@@ -75,6 +76,10 @@ class SphFemPenaltyDecomposition {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
     detail::require_distributed(comm_, water.layer_builds(), "the water decomposition");
+    const auto ids = sph_.solver().ids();
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      if (sph_.owned()[j]) owned_before_.push_back(ids[j]);
+    std::sort(owned_before_.begin(), owned_before_.end());
   }
   SphFemPenaltyDecomposition(const SphFemPenaltyDecomposition&) = delete;
   SphFemPenaltyDecomposition& operator=(const SphFemPenaltyDecomposition&) = delete;
@@ -213,18 +218,28 @@ class SphFemPenaltyDecomposition {
     return failure;
   }
 
-  /// After an SPH layer build: each rank keeps the contact memory of the particles it holds.
+  /// After an SPH layer build: each rank keeps the contact memory of the particles it holds, each
+  /// particle's entry its owner's (the owners' entries are one per particle).
   void follow_particles() {
     layers_seen_ = sph_.layer_builds();
     if (size_ == 1) return;
-    std::vector<particle_load> all = detail::allgather_records(comm_, c_.loads());
-    // every holder of a particle kept the same entry: one of each
-    std::stable_sort(all.begin(), all.end(), [](const particle_load& a, const particle_load& b) { return a.id < b.id; });
-    all.erase(std::unique(all.begin(), all.end(), [](const particle_load& a, const particle_load& b) { return a.id == b.id; }), all.end());
-    std::vector<id_t> held(sph_.solver().ids().begin(), sph_.solver().ids().end());
+    const auto ids = sph_.solver().ids();
+    const auto own = sph_.owned();
+    std::vector<id_t> owned_ids, held(ids.begin(), ids.end());
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      if (own[j]) owned_ids.push_back(ids[j]);
+    std::sort(owned_ids.begin(), owned_ids.end());
     std::sort(held.begin(), held.end());
+    // the loads are of the evaluations before the layer build, whose owners owned_before_ names
+    // (the owners change only at layer builds)
+    std::vector<particle_load> mine;
+    for (const particle_load& l : c_.loads())
+      if (std::binary_search(owned_before_.begin(), owned_before_.end(), l.id)) mine.push_back(l);
+    std::vector<particle_load> all = detail::allgather_records(comm_, mine);
+    std::sort(all.begin(), all.end(), [](const particle_load& a, const particle_load& b) { return a.id < b.id; });
     std::erase_if(all, [&](const particle_load& l) { return !std::binary_search(held.begin(), held.end(), l.id); });
     c_.set_loads(std::move(all));
+    owned_before_ = std::move(owned_ids);
   }
 
   MPI_Comm comm_;
@@ -233,6 +248,7 @@ class SphFemPenaltyDecomposition {
   coupling_type c_;
   int rank_ = 0, size_ = 1;
   detail::remote_surface surf_;
+  std::vector<id_t> owned_before_;  // the ids this rank owned since the last layer build, ascending
   real time_ = 0;
   std::int64_t steps_ = 0;
   long long layers_seen_ = 0, remote_faces_ = 0, remote_reactions_ = 0;
