@@ -7,11 +7,12 @@
 //   across the cuts, as tests/mpi/sph.cpp), at rest or crossing the stream, 150 steps of a fixed
 //   dt (half the initial global stable step, the same in every run);
 // - every water particle's and grain's velocity and position agree with the serial run's within
-//   4 times the difference between the serial run and the serial run with the water's store
-//   reordered at other steps (the same kind of perturbation, a reordered sum, and the flow's own
-//   amplification of it, measured on the serial solvers; mpi/sph.hpp is itself equal to round-off
-//   only), plus the rounding of one value (eps |v|, eps |x|), plus for the grains the round-off of
-//   their force's sum over their partners in another order (below);
+//   4 times the largest difference between the serial run and the serial runs with the water's
+//   store in other orders (reordered at other steps, the particles added in reverse order: the
+//   same kind of perturbation, every sum in another order, and the flow's own amplification of it,
+//   measured on the serial solvers; mpi/sph.hpp is itself equal to round-off only), plus the
+//   rounding of one value (eps |v|, eps |x|), plus for the grains the round-off of their force's
+//   sum over their partners in another order (below);
 // - on 2 and 3 ranks water particles go to another rank's grains and reactions come back (else
 //   the exchange is not tested);
 // - at every step the water's momentum change is minus the grains' within the round-off bound
@@ -38,6 +39,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace awj;
@@ -72,9 +74,11 @@ Water water(int reorder_every) {
   return Water({}, eos::Tait(1000, c0), sph::MolteniColagrossi2009(0.1), s);
 }
 // the lattice less the holes: every particle centre starts at least one contact radius s from
-// every grain surface
-void fill_water(Water& s) {
+// every grain surface. The particles get ids 0 .. N - 1 in lattice order, or N - 1 .. 0 when added
+// in reverse order (reversed: the same particles, every store and pair sum in another order).
+void fill_water(Water& s, bool reversed = false) {
   lcg u{1618033988};
+  std::vector<std::pair<vec3, vec3>> at;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
       for (int k = 0; k < nz; ++k) {
@@ -82,8 +86,10 @@ void fill_water(Water& s) {
         const vec3 v(stream + u() - 0.5, u() - 0.5, u() - 0.5);
         bool free = true;
         for (int g = 0; g < n_grains; ++g) free = free && (x - grain(g).x).norm() >= grain(g).r + s_contact;
-        if (free) s.add_fluid_particle(x, v);
+        if (free) at.emplace_back(x, v);
       }
+  if (reversed) std::reverse(at.begin(), at.end());
+  for (const auto& [x, v] : at) s.add_fluid_particle(x, v);
 }
 const dem::elastic_material garnet_soft{1e7, 0.3};
 Grains grains() {
@@ -96,9 +102,9 @@ void fill_grains(Grains& g) {
   for (int k = 0; k < n_grains; ++k) g.add_grain(grain(k).x, grain(k).v, grain(k).r, rho_g);
 }
 using Sim = Simulation<Water, Grains, none, coupling::SphDemPenalty>;
-Sim serial(int reorder_every) {
+Sim serial(int reorder_every, bool reversed = false) {
   Water w = water(reorder_every);
-  fill_water(w);
+  fill_water(w, reversed);
   Grains g = grains();
   fill_grains(g);
   return Sim(std::move(w), std::move(g), none{}, coupling::SphDemPenalty{});
@@ -106,13 +112,14 @@ Sim serial(int reorder_every) {
 struct state {
   std::vector<vec3> xw, vw, xg, vg;  // by id
 };
-state of(Sim& s) {
+state of(Sim& s, bool reversed = false) {
   state out;
   const auto ids = s.sph().ids();
   out.xw.resize(ids.size()), out.vw.resize(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    out.xw[static_cast<std::size_t>(ids[i])] = s.sph().positions()[i];
-    out.vw[static_cast<std::size_t>(ids[i])] = s.sph().velocities()[i];
+    const std::size_t q = reversed ? ids.size() - 1 - static_cast<std::size_t>(ids[i]) : static_cast<std::size_t>(ids[i]);
+    out.xw[q] = s.sph().positions()[i];
+    out.vw[q] = s.sph().velocities()[i];
   }
   const auto gid = s.dem().ids();
   const auto gx = s.dem().grains().span<field::position<3>>();
@@ -199,24 +206,27 @@ int main(int argc, char** argv) {
   MPI_Reduce(&sent, &gsent, 1, MPI_LONG_LONG, MPI_SUM, 0, world);
   MPI_Reduce(&back, &gback, 1, MPI_LONG_LONG, MPI_SUM, 0, world);
   if (rank == 0) {
-    Sim a = serial(25), b = serial(7);
+    // the serial run, and two with the water's store in other orders (reordered every 7 steps, the
+    // particles added in reverse order)
+    Sim a = serial(25), b = serial(7), br = serial(25, true);
     a.set_max_dt(dt);
     b.set_max_dt(dt);
+    br.set_max_dt(dt);
     std::vector<double> force_sum(n_grains, 0.0);  // sum over steps of dt sum_j |F_j| per grain
     for (int k = 0; k < steps; ++k) {
       const auto f = pair_force_magnitudes(a);
       for (int g = 0; g < n_grains; ++g) force_sum[static_cast<std::size_t>(g)] += dt * f[static_cast<std::size_t>(g)];
-      expect(a.step() == dt && b.step() == dt, "the serial runs take the fixed step");
+      expect(a.step() == dt && b.step() == dt && br.step() == dt, "the serial runs take the fixed step");
     }
-    const state sa = of(a), sb = of(b);
+    const state sa = of(a), sb = of(b), sr = of(br, true);
     state got;
     got.xw.resize(sa.xw.size()), got.vw.resize(sa.vw.size()), got.xg.resize(sa.xg.size()), got.vg.resize(sa.vg.size());
     expect(wg.size() == sa.vw.size() && gg.size() == sa.vg.size(), "every particle and grain owned once");
     for (const auto& w : wg) got.xw.at(static_cast<std::size_t>(w.id)) = w.x, got.vw.at(static_cast<std::size_t>(w.id)) = w.v;
     for (const auto& g : gg) got.xg.at(static_cast<std::size_t>(g.id)) = g.x, got.vg.at(static_cast<std::size_t>(g.id)) = g.v;
     const double vmax = stream + 1 + 6, xmax = nx * dx * 1.2, elapsed = steps * dt;
-    const double spread_vw = largest(sa.vw, sb.vw), spread_xw = largest(sa.xw, sb.xw);
-    const double spread_vg = largest(sa.vg, sb.vg), spread_xg = largest(sa.xg, sb.xg);
+    const double spread_vw = std::max(largest(sa.vw, sb.vw), largest(sa.vw, sr.vw)), spread_xw = std::max(largest(sa.xw, sb.xw), largest(sa.xw, sr.xw));
+    const double spread_vg = std::max(largest(sa.vg, sb.vg), largest(sa.vg, sr.vg)), spread_xg = std::max(largest(sa.xg, sb.xg), largest(sa.xg, sr.xg));
     const double dvw = largest(got.vw, sa.vw), dxw = largest(got.xw, sa.xw), dvg = largest(got.vg, sa.vg), dxg = largest(got.xg, sa.xg);
     const double bound_vw = 4 * spread_vw + eps * vmax, bound_xw = 4 * spread_xw + eps * xmax;
     expect(dvw <= bound_vw, "water velocities " + sci(dvw) + " m/s from the serial run (bound " + sci(bound_vw) + ")");
@@ -247,7 +257,7 @@ int main(int argc, char** argv) {
       expect(gback > 0, "no reaction went back to another rank");
     }
     std::printf("five resolved grains in the streaming block, %d ranks: %d steps of %s s, up to %lld contacts (largest overlap / s %s), %lld "
-                "particles sent to other ranks' grains, %lld reactions back; water velocities %s m/s (reordered serial run %s, bound %s), "
+                "particles sent to other ranks' grains, %lld reactions back; water velocities %s m/s (reordered serial runs %s, bound %s), "
                 "positions %s m (%s, bound %s); grains %s m/s (%s, bound %s), %s m (%s, bound %s); largest grain velocity change %s m/s; "
                 "grains' momentum change %s kg m/s, water's misses minus it by %s kg m/s (bound %s)\n",
                 size, steps, sci(dt).c_str(), contacts, sci(overlap).c_str(), gsent, gback, sci(dvw).c_str(), sci(spread_vw).c_str(),
