@@ -29,6 +29,7 @@
 // thread per rank and no more ranks than free cores, OMP_NUM_THREADS=1 mpirun -np 2 on two).
 #include <algorithm>
 #include <awj/awj.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/plot.hpp>
 #include <chrono>
@@ -158,14 +159,14 @@ int main(int argc, char** argv) try {
 
   // --- kerf: grid cell size at a predicted point ---
   groups.push_back({"kerf", [&](io::csv_table& t, io::csv_table&) {
-    models::kerf_process p;
+    cases::kerf_process p;
     p.pressure_Pa = units::MPa(200);
     p.abrasive_mass_flow_kg_s = units::kg_per_min(0.12);
     const double study_depth_m = units::mm(15.198);
     const std::vector<double> cells_um = quick ? std::vector<double>{80, 40, 20} : std::vector<double>{80, 40, 20, 10};
     for (double c : cells_um) {
-      models::kerf_case_result r;
-      const double wall = median_wall_s(1, [&] { r = models::run_kerf_case(p, units::um(c)); });
+      cases::kerf_case_result r;
+      const double wall = median_wall_s(1, [&] { r = cases::run_kerf_case(p, units::um(c)); });
       const auto cells = static_cast<long long>(r.kerf.y_m.size());
       t.row_text({"kerf", "height field (ParabolicProfile)", io::csv_table::format(c) + " um", io::csv_table::format(wall),
                   std::to_string(cells), io::csv_table::format(std::abs(r.kerf.max_depth_m - study_depth_m) / study_depth_m),

@@ -121,7 +121,7 @@ if(CASE STREQUAL "nozzle_mixing")
   endif()
 elseif(CASE STREQUAL "kerf_sweep")
   # The Table 2 sweeps on the default 10 um grid (docs/validation/kerf.md). The one fitted
-  # constant (the erosion flow stress, kerf_calibration.hpp) makes the base point (360 MPa,
+  # constant (the erosion flow stress, cases/kerf_calibration.hpp) makes the base point (360 MPa,
   # 3 mm, 80 mm/min, 0.18 kg/min) cut the study's 19.198 mm; that depth is the calibration and is
   # not scored as a prediction here (the unit test "the stored kerf calibration reproduces the
   # base-point depth" checks it). Every other number below is a prediction.

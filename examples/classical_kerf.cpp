@@ -3,12 +3,13 @@
 // the study's depths (docs/models.md, "Classical kerf-depth models: Hashish 1989 and Zeng-Kim 1993").
 //   classical_kerf --out out/classical_kerf
 // The grain speed at the tube exit is the focusing-tube ODE's (models::accelerate_grains on
-// models::tube_inputs_of(models::kerf_process), the water as a spray, coupling::DropletImpaction).
+// cases::tube_inputs_of(cases::kerf_process), the water as a spray, coupling::DropletImpaction).
 // Hashish's wall-friction coefficient C_f, for which no published value was found, is fitted at the
 // base point (360 MPa, 0.18 kg/min, 80 mm/min) to the study's 19.198 mm: the other points are
 // predictions. Zeng-Kim has no fitted constant. Writes out/classical_kerf/points.csv and
 // summary.json, and prints the table.
 #include <awj/awj.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/models.hpp>
@@ -37,12 +38,12 @@ int main(int argc, char** argv) try {
   // the pressure series (at 0.12 kg/min) at both ends
   const point points[] = {{360, 0.18, 19.198}, {360, 0.045, 17.896}, {200, 0.12, 15.198}, {360, 0.12, 19.198}};
   auto inputs_at = [&base](const point& pt) {
-    models::kerf_process p;
+    cases::kerf_process p;
     p.pressure_Pa = units::MPa(pt.pressure_MPa);
     p.abrasive_mass_flow_kg_s = units::kg_per_min(pt.abrasive_kg_min);
-    models::tube_flow_inputs t = models::tube_inputs_of(p);
+    models::tube_flow_inputs t = cases::tube_inputs_of(p);
     t.water_as_spray = true;
-    return models::classical_inputs_of(p, models::accelerate_grains(t, coupling::DropletImpaction{}).exit_grain_speed_m_s, base);
+    return cases::classical_inputs_of(p, models::accelerate_grains(t, coupling::DropletImpaction{}).exit_grain_speed_m_s, base);
   };
   // C_f fitted at the base point (the first row)
   const double friction_per_s = models::hashish1989_friction_for_depth_per_s(inputs_at(points[0]), units::mm(points[0].study_mm));

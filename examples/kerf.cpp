@@ -9,6 +9,7 @@
 // centre-line front in the jet's frame), out/kerf/tube.csv (x_mm, grain and water speed) and
 // out/kerf/summary.json, and prints the depth of cut, the top width and the jet lag.
 #include <awj/awj.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/models.hpp>
@@ -18,7 +19,7 @@
 int main(int argc, char** argv) try {
   using namespace awj;
   io::cli args(argc, argv, "kerf: depth and top width of one cut with the reduced kerf model");
-  models::kerf_process p;
+  cases::kerf_process p;
   p.pressure_Pa = units::MPa(args.number("--pressure-MPa", 360.0, "water pressure", 10.0, 700.0));
   p.standoff_m = units::mm(args.number("--standoff-mm", 3.0, "standoff distance", 0.0, 50.0));
   p.traverse_speed_m_s = units::mm_per_min(args.number("--traverse-mm-min", 80.0, "traverse speed", 1.0, 10000.0));
@@ -32,13 +33,13 @@ int main(int argc, char** argv) try {
   p.erosion = wear::FinnieBitter(flow_GPa * 1e9, flow_GPa * 1e9, 0);
   p.tube_water_as_spray = !args.flag("--filled-bore", "the tube water fills the bore (Schiller-Naumann) instead of the conserving spray");
   p.grain_interference = !args.flag("--no-interference", "no grain-grain interference in the kerf's water sheet");
-  if (args.flag("--cone", "the Yanaida cone with the parabolic profile instead of the divergent bore jet")) p.jet = models::kerf_jet::yanaida_cone;
+  if (args.flag("--cone", "the Yanaida cone with the parabolic profile instead of the divergent bore jet")) p.jet = cases::kerf_jet::yanaida_cone;
   p.kerf_wall_roughness_Ra_m = units::um(args.number("--wall-Ra-um", 5.0, "Ra of the kerf wall for the water sheet's friction", 0.0, 100.0));
   const double cell_um = args.number("--cell-um", 10.0, "height-field node spacing", 1.0, 100.0);
   const std::string out = args.text("--out", "out/kerf", "output folder");
   if (args.finish()) return 0;
 
-  const models::kerf_case_result r = models::run_kerf_case(p, units::um(cell_um));
+  const cases::kerf_case_result r = cases::run_kerf_case(p, units::um(cell_um));
   io::csv_table prof({"y_mm", "depth_mm"});
   for (std::size_t j = 0; j < r.kerf.y_m.size(); ++j) prof.row({units::to_mm(r.kerf.y_m[j]), units::to_mm(r.kerf.depth_m[j])});
   prof.save(out + "/profile.csv");

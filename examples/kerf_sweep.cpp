@@ -7,7 +7,7 @@
 // top_width_mm,jet_lag_deg), profiles.csv (every cross-section), fronts.csv (every centre-line
 // cutting front in the jet's frame), summary.json, and one PNG per sweep through
 // scripts/plot_kerf.py when python3 with matplotlib is there. --calibrate recomputes the one
-// calibrated constant (the erosion flow stress, kerf_calibration.hpp) at the base point and
+// calibrated constant (the erosion flow stress, cases/kerf_calibration.hpp) at the base point and
 // prints it. --exits takes the jet from a nozzle run's recorded exits (exits.csv of
 // nozzle_mixing; models::NozzleJet) instead of the divergent bore (models::DivergentBoreJet, the
 // default), with the same constant; --cone takes the Yanaida cone with the parabolic profile.
@@ -19,6 +19,7 @@
 // identical to the serial run's (the tables byte for byte; summary.json's wall time and rank count
 // differ).
 #include <awj/awj.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/io/plot.hpp>
@@ -37,7 +38,7 @@ namespace {
 #ifdef AWJ_HAVE_MPI
 // A kerf case's result as doubles, for the gather on rank 0: the scalars, then the profile and
 // the front. The tube's speed profile is not carried (the sweep writes only its exit speeds).
-std::vector<double> pack(const awj::models::kerf_case_result& r) {
+std::vector<double> pack(const awj::cases::kerf_case_result& r) {
   const auto& k = r.kerf;
   std::vector<double> v{r.water_speed_m_s, r.water_mass_flow_kg_s, r.tube.exit_grain_speed_m_s, r.tube.exit_water_speed_m_s,
                         r.tube.loading_ratio, r.jet_radius_m, r.impact_force_N, r.kerf_water_decay_length_m, r.kerf_water_friction,
@@ -46,8 +47,8 @@ std::vector<double> pack(const awj::models::kerf_case_result& r) {
   for (const auto* a : {&k.y_m, &k.depth_m, &k.behind_jet_m, &k.front_depth_m}) v.insert(v.end(), a->begin(), a->end());
   return v;
 }
-awj::models::kerf_case_result unpack(const double* p, std::size_t n) {
-  awj::models::kerf_case_result r;
+awj::cases::kerf_case_result unpack(const double* p, std::size_t n) {
+  awj::cases::kerf_case_result r;
   if (n < 15) throw awj::mpi_error("awj: kerf_sweep: a packed result of " + std::to_string(n) + " doubles (fewer than 15)");
   r.water_speed_m_s = p[0], r.water_mass_flow_kg_s = p[1], r.tube.exit_grain_speed_m_s = p[2], r.tube.exit_water_speed_m_s = p[3];
   r.tube.loading_ratio = p[4], r.jet_radius_m = p[5], r.impact_force_N = p[6], r.kerf_water_decay_length_m = p[7], r.kerf_water_friction = p[8];
@@ -84,20 +85,20 @@ int main(int argc, char** argv) try {
 
   if (calibrate) {
     if (!root) return 0;  // a serial bisection: rank 0 alone
-    const double p = models::calibrate_erosion_flow_stress_Pa(models::kerf_process{}, units::mm(models::kerf_calibration_depth_mm), 1e-5,
+    const double p = cases::calibrate_erosion_flow_stress_Pa(cases::kerf_process{}, units::mm(cases::kerf_calibration_depth_mm), 1e-5,
                                                               units::um(cell_um));
-    std::printf("calibrated erosion flow stress = %.6g Pa (store it in include/awj/models/kerf_calibration.hpp)\n", p);
+    std::printf("calibrated erosion flow stress = %.6g Pa (store it in include/awj/cases/kerf_calibration.hpp)\n", p);
     return 0;
   }
 
   struct run {
     std::string sweep;
-    models::kerf_process p;
-    models::kerf_case_result r;
+    cases::kerf_process p;
+    cases::kerf_case_result r;
   };
   std::vector<run> runs;
-  models::kerf_process base;
-  if (cone) base.jet = models::kerf_jet::yanaida_cone;
+  cases::kerf_process base;
+  if (cone) base.jet = cases::kerf_jet::yanaida_cone;
   for (double MPa : {200.0, 240.0, 280.0, 320.0, 360.0}) {
     run r{"pressure", base, {}};
     r.p.pressure_Pa = units::MPa(MPa);
@@ -122,9 +123,9 @@ int main(int argc, char** argv) try {
 
   dem::recorded_exits exits;
   if (!exits_file.empty()) exits = dem::load_recorded_exits(exits_file);
-  auto run_one = [&](const models::kerf_process& p) {
-    if (exits_file.empty()) return models::run_kerf_case(p, units::um(cell_um));
-    return models::run_kerf_case_with(p, models::NozzleJet(exits, p.standoff_m, p.grain_density_kg_m3, units::um(kernel_um)), units::um(cell_um));
+  auto run_one = [&](const cases::kerf_process& p) {
+    if (exits_file.empty()) return cases::run_kerf_case(p, units::um(cell_um));
+    return cases::run_kerf_case_with(p, models::NozzleJet(exits, p.standoff_m, p.grain_density_kg_m3, units::um(kernel_um)), units::um(cell_um));
   };
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<std::ptrdiff_t>(runs.size());
@@ -134,7 +135,7 @@ int main(int argc, char** argv) try {
   io::progress prog(static_cast<double>(n), root, 0.0);
   long long done = 0;
   auto one = [&](std::size_t i) {
-    models::kerf_case_result r = run_one(runs[i].p);
+    cases::kerf_case_result r = run_one(runs[i].p);
 #pragma omp critical(awj_kerf_sweep_progress)
     {
       ++done;
@@ -143,7 +144,7 @@ int main(int argc, char** argv) try {
     return r;
   };
 #ifdef AWJ_HAVE_MPI
-  const std::vector<models::kerf_case_result> results = mpi::run_spread<models::kerf_case_result>(env.comm(), runs.size(), one, pack, unpack);
+  const std::vector<cases::kerf_case_result> results = mpi::run_spread<cases::kerf_case_result>(env.comm(), runs.size(), one, pack, unpack);
   if (!root) return 0;  // rank 0 writes everything
   for (std::size_t i = 0; i < runs.size(); ++i) runs[i].r = results[i];
   const int ranks = env.size();
@@ -178,12 +179,12 @@ int main(int argc, char** argv) try {
   // The classical models at every run's process point and tube-exit grain speed; Hashish's C_f
   // fitted once, at the base point (the first run of the standoff series is 2 mm: take the base
   // process itself).
-  const models::kerf_case_result base_run = run_one(base);
-  const double friction_per_s = models::hashish1989_friction_for_depth_per_s(models::classical_inputs_of(base, base_run.tube.exit_grain_speed_m_s),
-                                                                            units::mm(models::kerf_calibration_depth_mm));
+  const cases::kerf_case_result base_run = run_one(base);
+  const double friction_per_s = models::hashish1989_friction_for_depth_per_s(cases::classical_inputs_of(base, base_run.tube.exit_grain_speed_m_s),
+                                                                            units::mm(cases::kerf_calibration_depth_mm));
   io::csv_table classical({"sweep", "run", "hashish_depth_mm", "zeng_kim_depth_mm"});
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    models::classical_kerf_inputs in = models::classical_inputs_of(runs[i].p, runs[i].r.tube.exit_grain_speed_m_s);
+    models::classical_kerf_inputs in = cases::classical_inputs_of(runs[i].p, runs[i].r.tube.exit_grain_speed_m_s);
     in.hashish.friction_per_s = friction_per_s;
     classical.row_text({runs[i].sweep, std::to_string(i), io::csv_table::format(units::to_mm(models::hashish1989_depth_m(in).depth_m)),
                         io::csv_table::format(units::to_mm(models::zeng_kim1993_depth_m(in)))});
@@ -196,7 +197,7 @@ int main(int argc, char** argv) try {
   s.set("runs", static_cast<long long>(runs.size())).set("wall_seconds", seconds).set("cell_um", cell_um).set("ranks", static_cast<long long>(ranks));
   s.set("jet", !exits_file.empty() ? std::string("nozzle exits") : cone ? std::string("Yanaida cone, parabolic profile") : std::string("divergent bore"));
   if (!exits_file.empty()) s.set("exits_file", exits_file).set("exits", static_cast<long long>(exits.grains.size()));
-  s.set("erosion_flow_stress_Pa", base.erosion.flow_stress_Pa()).set("calibration_depth_mm", models::kerf_calibration_depth_mm);
+  s.set("erosion_flow_stress_Pa", base.erosion.flow_stress_Pa()).set("calibration_depth_mm", cases::kerf_calibration_depth_mm);
   s.set("hashish_friction_per_s_fitted_at_base_point", friction_per_s);
   s.save(out + "/summary.json");
   std::printf("%zu runs in %.1f s -> %s/kerf_sweep.csv, profiles.csv, fronts.csv, classical.csv, summary.json\n", runs.size(), seconds, out.c_str());

@@ -176,8 +176,10 @@ if(AWJ_BUILD_LINK_TEST)
   # the MPI headers need <mpi.h>: their own link test below, when MPI is there
   list(FILTER _awj_headers EXCLUDE REGEX "^awj/mpi/")
   # the reference-study cases (awj/cases/) instantiate whole solvers in inline functions, about a
-  # minute of compile per unit; the examples that run them compile each of them
+  # minute of compile per unit; the examples that run them compile each of them. The kerf case
+  # (reduced models only, no solver) stays in.
   list(FILTER _awj_headers EXCLUDE REGEX "^awj/cases/")
+  list(APPEND _awj_headers awj/cases/kerf_calibration.hpp awj/cases/kerf_case.hpp)
   set(_inc "")
   foreach(_h ${_awj_headers})
     string(APPEND _inc "#include <${_h}>\n")

@@ -26,7 +26,7 @@
 #include <awj/fem.hpp>
 #include <awj/cases/plate_stream.hpp>
 #include <awj/cases/taylor_bar.hpp>
-#include <awj/models/kerf_case.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <cmath>
 
 #include "cases.hpp"
@@ -124,11 +124,11 @@ void fem_stability(io::csv_table& s, bool quick) {
 
 void kerf_fem_rows(io::csv_table& t, bool quick) {
   // the kerf chart's predicted point: 200 MPa, 0.12 kg/min, 80 mm/min, 3 mm (study: 15.198 mm)
-  models::kerf_process p;
+  cases::kerf_process p;
   p.pressure_Pa = units::MPa(200);
   p.abrasive_mass_flow_kg_s = units::kg_per_min(0.12);
   const double study_depth_m = units::mm(15.198), kerf_cell_m = units::um(40);
-  const models::kerf_case_result base = models::run_kerf_case(p, kerf_cell_m);
+  const cases::kerf_case_result base = cases::run_kerf_case(p, kerf_cell_m);
   const double v = base.tube.exit_grain_speed_m_s;
   struct res {
     double core_um;
@@ -167,10 +167,10 @@ void kerf_fem_rows(io::csv_table& t, bool quick) {
                  res_text.c_str(), wall_fem, static_cast<long long>(r.elements), static_cast<long long>(r.steps), q_fem * 1e18, q_law * 1e18,
                  r.status.c_str(), r.peak_hourglass_to_internal);
     if (!(q_fem > 0)) continue;  // nothing eroded: no eps to put into the kerf model
-    models::kerf_process pf = p;
+    cases::kerf_process pf = p;
     pf.erosion = wear::FinnieBitter(p.erosion.flow_stress_Pa(), mg * v * v / (2 * q_fem));
-    models::kerf_case_result k;
-    const double wall_kerf = median_wall_s(1, [&] { k = models::run_kerf_case(pf, kerf_cell_m); });
+    cases::kerf_case_result k;
+    const double wall_kerf = median_wall_s(1, [&] { k = cases::run_kerf_case(pf, kerf_cell_m); });
     t.row_text({"kerf", "height field with eps from the FEM removal", res_text, fmt(wall_fem + wall_kerf), work,
                 fmt(std::abs(k.kerf.max_depth_m - study_depth_m) / study_depth_m),
                 "relative depth error vs study (200 MPa; 0.12 kg/min)"});

@@ -23,9 +23,9 @@
 // with the standoff (s = sigma_theta h), while the bore's core, and with it the depth, changes
 // little with standoff.
 //
-// The divergence is the kerf case's assumed one (kerf_process::spreading_coefficient, C = tan 2
-// deg, not fitted): the Yanaida radius a + C h is read as the bore plus two standard deviations of
-// the spread, sigma_theta = C / 2 (for_spreading). The grains' speed is uniform across the jet
+// The divergence is the kerf case's assumed one (cases::kerf_process::spreading_coefficient,
+// C = tan 2 deg, not fitted): the Yanaida radius a + C h is read as the bore plus two standard
+// deviations of the spread, sigma_theta = C / 2 (for_spreading). The grains' speed is uniform across the jet
 // (the tube model's exit speed).
 //
 // Numerics: f is tabulated on `points` radii over [0, a + 8 s] (beyond, the flux is below

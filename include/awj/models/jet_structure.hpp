@@ -3,7 +3,7 @@
 // - Spreading (Yanaida): R = d_n / 2 + C g(h) h in the reference study's notation. The study does
 //   not give g; we use g = 1, i.e. a linear spreading R(h) = d_n/2 + C h (a constant divergence
 //   half-angle atan C), with d_n the diameter the jet leaves (the focusing tube, 1.02 mm, for an
-//   abrasive jet). C is an input; the kerf case uses C = tan(2 deg) (see kerf_case.hpp).
+//   abrasive jet). C is an input; the kerf case uses C = tan(2 deg) (see cases/kerf_case.hpp).
 // - Impact force (Momber & Kovacevic 1998, as quoted by the study): F = pi rho_w d^2 v^2 / 8,
 //   i.e. the stagnation pressure rho v^2 / 2 on the jet area pi d^2 / 4.
 // - Radial particle-flux profiles (JetProfile policies): the fraction of the grain mass flow

@@ -17,7 +17,7 @@
 // eq. 4.14 with d = 2). The grain speed across the jet is the kernel-weighted mean speed of the
 // grains at that radius, returned as a ratio to the jet's mass-weighted mean (speed_ratio), so
 // that a kerf run can keep the nozzle's shape and take the level from the process point's tube
-// model (kerf_case.hpp). The tilt of the grains' paths (under half a degree for the recorded
+// model (cases/kerf_case.hpp). The tilt of the grains' paths (under half a degree for the recorded
 // runs) does not enter the impact angle.
 #pragma once
 #include <algorithm>

@@ -3,6 +3,7 @@
 // edge criterion solved independently.
 #include <doctest/doctest.h>
 
+#include <awj/cases/kerf_case.hpp>
 #include <awj/core/units.hpp>
 #include <awj/models.hpp>
 #include <awj/wear.hpp>
@@ -150,7 +151,7 @@ TEST_SUITE("validation") {
       pass.traverse_speed_m_s = units::mm_per_min(800);
       pass.grain_speed_m_s = 500;
       models::KerfSection<divergent_jet_test::constant_volume_law, models::DivergentBoreJet, models::NoSpeedLoss> section(
-          law, jet, {}, models::kerf_grid_for(jet.support_radius_m(0), units::um(10)));
+          law, jet, {}, cases::kerf_grid_for(jet.support_radius_m(0), units::um(10)));
       const auto r = section.cut(pass);
       widths[k] = r.top_width_m;
       expected[k] = 2 * edge(pass.abrasive_mass_flow_kg_s / pass.traverse_speed_m_s);

@@ -3,6 +3,7 @@
 // convergence).
 #include <doctest/doctest.h>
 
+#include <awj/cases/kerf_case.hpp>
 #include <awj/core/units.hpp>
 #include <awj/models.hpp>
 #include <awj/wear.hpp>
@@ -121,10 +122,10 @@ TEST_SUITE("validation") {
     // cross-section A obeys A u <= m_dot v_max^2 / (2 p) for every process point.
     for (double kg_min : {0.045, 0.18})
       for (double mm_min : {80.0, 1000.0}) {
-        models::kerf_process p;
+        cases::kerf_process p;
         p.abrasive_mass_flow_kg_s = units::kg_per_min(kg_min);
         p.traverse_speed_m_s = units::mm_per_min(mm_min);
-        const auto r = models::run_kerf_case(p, units::um(20));
+        const auto r = cases::run_kerf_case(p, units::um(20));
         double A = 0;
         for (std::size_t j = 1; j < r.kerf.y_m.size(); ++j)
           A += 0.5 * (r.kerf.depth_m[j] + r.kerf.depth_m[j - 1]) * (r.kerf.y_m[j] - r.kerf.y_m[j - 1]);
@@ -144,9 +145,9 @@ TEST_SUITE("validation") {
     // 20 m/min the groove is about 0.5 mm deep over a 1.2 mm jet (slopes up to 2 near the edges):
     // the ratio must exceed 0.7 and grow towards 1 from 20 to 80 m/min.
     auto ratio = [](double m_min) {
-      models::kerf_process p;
+      cases::kerf_process p;
       p.traverse_speed_m_s = m_min / 60.0;
-      const auto r = models::run_kerf_case(p, units::um(10));
+      const auto r = cases::run_kerf_case(p, units::um(10));
       double A = 0;
       for (std::size_t j = 1; j < r.kerf.y_m.size(); ++j)
         A += 0.5 * (r.kerf.depth_m[j] + r.kerf.depth_m[j - 1]) * (r.kerf.y_m[j] - r.kerf.y_m[j - 1]);
@@ -224,7 +225,7 @@ TEST_SUITE("validation") {
     pass.grain_speed_m_s = 650;
     pass.traverse_speed_m_s = units::mm_per_min(800);
     pass.jet_radius_m = R;
-    models::kerf_grid g = models::kerf_grid_for(jet.support_radius_m(R), units::um(10));
+    models::kerf_grid g = cases::kerf_grid_for(jet.support_radius_m(R), units::um(10));
     models::KerfSection<L, models::NozzleJet, models::NoSpeedLoss> a(law, jet, {}, g);
     models::KerfSection<L, models::ParabolicProfile, models::NoSpeedLoss> b(law, {}, {}, g);
     const auto ra = a.cut(pass), rb = b.cut(pass);

@@ -3,6 +3,7 @@
 // against its inputs, and the section's flux reduced by the intercepted fraction.
 #include <doctest/doctest.h>
 
+#include <awj/cases/kerf_case.hpp>
 #include <awj/core/units.hpp>
 #include <awj/models.hpp>
 #include <awj/wear.hpp>
@@ -117,7 +118,7 @@ TEST_SUITE("validation") {
     // step, limits them), so the sums are the same up to round-off: 1e-12.
     const models::DivergentBoreJet jet(units::mm(0.51), units::mm(0.05));
     const kerf_interference_test::constant_volume_law law{1e-6};
-    const models::kerf_grid g = models::kerf_grid_for(jet.support_radius_m(0), units::um(10));
+    const models::kerf_grid g = cases::kerf_grid_for(jet.support_radius_m(0), units::um(10));
     models::kerf_pass pass;
     pass.abrasive_mass_flow_kg_s = units::kg_per_min(0.045);
     pass.traverse_speed_m_s = units::mm_per_min(800);

@@ -2,7 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <awj/core/units.hpp>
-#include <awj/models/kerf_case.hpp>
+#include <awj/cases/kerf_case.hpp>
 #include <cmath>
 #include <string>
 
@@ -11,13 +11,13 @@
 using namespace awj;
 
 namespace {
-models::kerf_case_result cut(double MPa, double kg_min, double mm_min = 80, double standoff_mm = 3) {
-  models::kerf_process p;
+cases::kerf_case_result cut(double MPa, double kg_min, double mm_min = 80, double standoff_mm = 3) {
+  cases::kerf_process p;
   p.pressure_Pa = units::MPa(MPa);
   p.abrasive_mass_flow_kg_s = units::kg_per_min(kg_min);
   p.traverse_speed_m_s = units::mm_per_min(mm_min);
   p.standoff_m = units::mm(standoff_mm);
-  return models::run_kerf_case(p);
+  return cases::run_kerf_case(p);
 }
 }  // namespace
 
@@ -28,7 +28,7 @@ TEST_SUITE("validation") {
     // stress, so 1e-3 relative on the depth checks that the stored constant (6 digits) and
     // today's model still agree.
     const auto r = cut(360, 0.18);
-    CHECK(units::to_mm(r.kerf.max_depth_m) == awj::test::rel(models::kerf_calibration_depth_mm).epsilon(1e-3));
+    CHECK(units::to_mm(r.kerf.max_depth_m) == awj::test::rel(cases::kerf_calibration_depth_mm).epsilon(1e-3));
   }
 
   // The study (docs/reference-study.md) gives each series' end points only; we compare those four
@@ -97,12 +97,12 @@ TEST_CASE("models: kerf trends: deeper with pressure and abrasive flow and slowe
   // depth is the calibration); the pressure series runs at 0.12 kg/min and is predicted
   // throughout, and so are the widths at every standoff.
   auto run = [](double MPa, double kg_min, double mm_min, double standoff_mm) {
-    models::kerf_process p;
+    cases::kerf_process p;
     p.pressure_Pa = units::MPa(MPa);
     p.abrasive_mass_flow_kg_s = units::kg_per_min(kg_min);
     p.traverse_speed_m_s = units::mm_per_min(mm_min);
     p.standoff_m = units::mm(standoff_mm);
-    return models::run_kerf_case(p, units::um(20)).kerf;
+    return cases::run_kerf_case(p, units::um(20)).kerf;
   };
   double prev = 0;
   for (double MPa : {200.0, 240.0, 280.0, 320.0, 360.0}) {

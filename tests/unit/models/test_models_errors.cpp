@@ -7,15 +7,16 @@
 // the parameter, the value and the valid range.
 //
 // The table reaches every validation site of include/awj/models/ outside classical_kerf.hpp
-// (whose sites test_classical_kerf.cpp reaches; kerf_calibration.hpp holds a constant and
-// validates nothing). The fields of kerf_process that its own validate() leaves out
-// (the nozzle, the coefficients, the grain) are validated where they are used, by the jet-speed
-// formulas (through tube_inputs_of) and the tube ODE (through run_kerf_case): the last rows give
-// one of each.
+// (whose sites test_classical_kerf.cpp reaches) and of the kerf case, include/awj/cases/
+// kerf_case.hpp (cases/kerf_calibration.hpp holds a constant and validates nothing). The fields
+// of kerf_process that its own validate() leaves out (the nozzle, the coefficients, the grain)
+// are validated where they are used, by the jet-speed formulas (through tube_inputs_of) and the
+// tube ODE (through run_kerf_case): the last rows give one of each.
 #include <doctest/doctest.h>
 
 #include "../bad_input.hpp"
 
+#include <awj/cases/kerf_case.hpp>
 #include <awj/models.hpp>
 #include <awj/wear.hpp>
 #include <cstddef>
@@ -73,7 +74,7 @@ std::function<void()> exits(F set) {
 auto no_flux = [](double, double) { return 0.0; };
 template <class F>
 std::function<void()> process(F set) {
-  return with_bad(kerf_process{}, set, [](const kerf_process& p) { (void)tube_inputs_of(p); });
+  return with_bad(cases::kerf_process{}, set, [](const cases::kerf_process& p) { (void)cases::tube_inputs_of(p); });
 }
 }  // namespace
 
@@ -142,17 +143,17 @@ TEST_CASE("models: every validated parameter refuses a bad value with a message 
          Section s(wear::FinnieBitter{}, {}, LinearSpeedLoss(1e3), kerf_grid{});
          (void)s.advance(no_flux, 500, 1, 0);
        }},
-      // the kerf process and the calibration (kerf_case.hpp)
-      {"pressure_Pa", "2e+09", "[1e+06, 1e+09]", process([](kerf_process& p) { p.pressure_Pa = 2e9; })},
-      {"standoff_m", "-0.003", "finite and >= 0", process([](kerf_process& p) { p.standoff_m = -3e-3; })},
-      {"traverse_speed_m_s", "0", "finite and > 0", process([](kerf_process& p) { p.traverse_speed_m_s = 0; })},
-      {"abrasive_mass_flow_kg_s", "0", "finite and > 0", process([](kerf_process& p) { p.abrasive_mass_flow_kg_s = 0; })},
-      {"orifice_diameter_m", "nan", "finite and > 0", process([](kerf_process& p) { p.orifice_diameter_m = nan_; })},
-      {"kerf_wall_roughness_Ra_m", "-1e-06", "finite and >= 0", process([](kerf_process& p) { p.kerf_wall_roughness_Ra_m = -1e-6; })},
-      {"standoff_m", "0.2", "[0, 0.1]", process([](kerf_process& p) { p.standoff_m = 0.2; })},
-      {"traverse_speed_m_s", "-0.001", "finite and > 0", process([](kerf_process& p) { p.traverse_speed_m_s = -1e-3; })},
-      {"target_depth_m", "0", "finite and > 0", [] { (void)calibrate_erosion_flow_stress_Pa(kerf_process{}, 0); }},
-      {"rel_tol", "0", "[1e-12, 0.1]", [] { (void)calibrate_erosion_flow_stress_Pa(kerf_process{}, 0.01, 0); }},
+      // the kerf process and the calibration (cases/kerf_case.hpp)
+      {"pressure_Pa", "2e+09", "[1e+06, 1e+09]", process([](cases::kerf_process& p) { p.pressure_Pa = 2e9; })},
+      {"standoff_m", "-0.003", "finite and >= 0", process([](cases::kerf_process& p) { p.standoff_m = -3e-3; })},
+      {"traverse_speed_m_s", "0", "finite and > 0", process([](cases::kerf_process& p) { p.traverse_speed_m_s = 0; })},
+      {"abrasive_mass_flow_kg_s", "0", "finite and > 0", process([](cases::kerf_process& p) { p.abrasive_mass_flow_kg_s = 0; })},
+      {"orifice_diameter_m", "nan", "finite and > 0", process([](cases::kerf_process& p) { p.orifice_diameter_m = nan_; })},
+      {"kerf_wall_roughness_Ra_m", "-1e-06", "finite and >= 0", process([](cases::kerf_process& p) { p.kerf_wall_roughness_Ra_m = -1e-6; })},
+      {"standoff_m", "0.2", "[0, 0.1]", process([](cases::kerf_process& p) { p.standoff_m = 0.2; })},
+      {"traverse_speed_m_s", "-0.001", "finite and > 0", process([](cases::kerf_process& p) { p.traverse_speed_m_s = -1e-3; })},
+      {"target_depth_m", "0", "finite and > 0", [] { (void)cases::calibrate_erosion_flow_stress_Pa(cases::kerf_process{}, 0); }},
+      {"rel_tol", "0", "[1e-12, 0.1]", [] { (void)cases::calibrate_erosion_flow_stress_Pa(cases::kerf_process{}, 0.01, 0); }},
       {"water_speed_m_s", "0", "finite and > 0", sheet([](kerf_water_inputs& w) { w.water_speed_m_s = 0; })},
       {"grain_speed_m_s", "nan", "finite and > 0", sheet([](kerf_water_inputs& w) { w.grain_speed_m_s = nan_; })},
       {"water_mass_flow_kg_s", "-1", "finite and > 0", sheet([](kerf_water_inputs& w) { w.water_mass_flow_kg_s = -1; })},
@@ -181,9 +182,9 @@ TEST_CASE("models: every validated parameter refuses a bad value with a message 
       {"bandwidth_m", "-1", "finite and >= 0", [] { (void)NozzleJet(two_exits(), 3e-3, 4100, -1); }},
       {"points", "8", "[16, 100000]", [] { (void)NozzleJet(two_exits(), 3e-3, 4100, 0, 8); }},
       // kerf_process fields validated downstream
-      {"Cv (velocity coefficient)", "1.25", "[0, 1]", process([](kerf_process& p) { p.velocity_coefficient = 1.25; })},
+      {"Cv (velocity coefficient)", "1.25", "[0, 1]", process([](cases::kerf_process& p) { p.velocity_coefficient = 1.25; })},
       {"grain_diameter_m", "0.002", "(0, tube_diameter_m = 0.00102)",
-       with_bad(kerf_process{}, [](kerf_process& p) { p.grain_diameter_m = 2e-3; }, [](const kerf_process& p) { (void)run_kerf_case(p); })},
+       with_bad(cases::kerf_process{}, [](cases::kerf_process& p) { p.grain_diameter_m = 2e-3; }, [](const cases::kerf_process& p) { (void)cases::run_kerf_case(p); })},
   };
   awj::test::check_bad_inputs(table);
 }

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <awj/cases/kerf_case.hpp>
 #include <awj/core/units.hpp>
 #include <awj/models.hpp>
 #include <awj/wear.hpp>
@@ -246,11 +247,11 @@ TEST_CASE("models: linear speed loss on a flat surface follows the analytic dept
 }
 
 TEST_CASE("models: kerf height field converges under grid refinement (first order)" * doctest::test_suite("validation slow")) {  // 15 s Release (the 5 um cut)
-  models::kerf_process p;  // base point, calibrated flow stress
+  cases::kerf_process p;  // base point, calibrated flow stress
   double depth[3], width[3];
   const double cells_um[3] = {20, 10, 5};
   for (int k = 0; k < 3; ++k) {
-    const auto r = models::run_kerf_case(p, units::um(cells_um[k]));
+    const auto r = cases::run_kerf_case(p, units::um(cells_um[k]));
     depth[k] = r.kerf.max_depth_m;
     width[k] = r.kerf.top_width_m;
   }

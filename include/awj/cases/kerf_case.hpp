@@ -1,6 +1,7 @@
-// awj/models/kerf_case.hpp: the kerf case, from the process parameters to the kerf profile.
+// awj/cases/kerf_case.hpp: the reference study's kerf case, from the process parameters of
+// Table 2 to the kerf profile, on the general reduced models of awj/models/.
 //
-// Chain of reduced models (each in its own header):
+// Chain of reduced models (each in its own header of awj/models/):
 //   pressure -> water jet speed (compressible Tait Bernoulli, times Cv) and water mass flow
 //   (orifice, Cd)                                                            jet_speed.hpp
 //   -> grain and water speed at the focusing-tube exit (drag ODE; the water crosses the bore as
@@ -19,9 +20,8 @@
 //   The one calibrated constant is the erosion flow stress of C45 (Finnie's p, with Bitter's
 //   eps = p), fitted at the base point (kerf_calibration.hpp).
 //
-//   models::kerf_process p;            // Table 2 base point by default
-//   p.pressure_Pa = units::MPa(280);
-//   models::kerf_case_result r = models::run_kerf_case(p);   // r.kerf.max_depth_m, r.kerf.top_width_m
+//   cases::kerf_process p{.pressure_Pa = units::MPa(280)};   // Table 2 base point otherwise
+//   cases::kerf_case_result r = cases::run_kerf_case(p);      // r.kerf.max_depth_m, r.kerf.top_width_m
 //
 // The constants and where each comes from are listed in docs/models.md.
 #pragma once
@@ -33,17 +33,17 @@
 #include "../coupling/drag.hpp"
 #include "../wear/bitter1963.hpp"
 #include "../wear/repeated_impacts.hpp"
-#include "grain_acceleration.hpp"
-#include "jet_speed.hpp"
-#include "jet_structure.hpp"
-#include "kerf.hpp"
-#include "classical_kerf.hpp"
-#include "divergent_jet.hpp"
+#include "../models/classical_kerf.hpp"
+#include "../models/divergent_jet.hpp"
+#include "../models/grain_acceleration.hpp"
+#include "../models/jet_speed.hpp"
+#include "../models/jet_structure.hpp"
+#include "../models/kerf.hpp"
+#include "../models/kerf_water.hpp"
+#include "../models/nozzle_jet.hpp"
 #include "kerf_calibration.hpp"
-#include "kerf_water.hpp"
-#include "nozzle_jet.hpp"
 
-namespace awj::models {
+namespace awj::cases {
 
 /// The jet at the workpiece in run_kerf_case(kerf_process).
 enum class kerf_jet {
@@ -105,23 +105,23 @@ struct kerf_process {
 
 struct kerf_case_result {
   real water_speed_m_s = 0, water_mass_flow_kg_s = 0;
-  tube_flow_result tube;
+  models::tube_flow_result tube;
   real jet_radius_m = 0;
   real kerf_water_decay_length_m = 0;  ///< KerfWaterSheet::decay_length_m() at the surface
   real kerf_water_friction = 0;        ///< the sheet's Fanning friction coefficient at the surface
   real impact_force_N = 0;  ///< Momber, water jet of the tube diameter at the tube-exit water speed
-  kerf_result kerf;
+  models::kerf_result kerf;
 };
 
 /// The tube inputs that the process implies (for the ODE, and for a DEM run in the same conditions).
-inline tube_flow_inputs tube_inputs_of(const kerf_process& p) {
+inline models::tube_flow_inputs tube_inputs_of(const kerf_process& p) {
   p.validate();
-  const water w{};
-  tube_flow_inputs t;
+  const models::water w{};
+  models::tube_flow_inputs t;
   t.tube_length_m = p.tube_length_m;
   t.tube_diameter_m = p.tube_diameter_m;
-  t.water_speed_m_s = compressible_speed_m_s(p.pressure_Pa, w, p.velocity_coefficient);
-  t.water_mass_flow_kg_s = orifice_mass_flow_kg_s(p.pressure_Pa, p.orifice_diameter_m, p.discharge_coefficient, w);
+  t.water_speed_m_s = models::compressible_speed_m_s(p.pressure_Pa, w, p.velocity_coefficient);
+  t.water_mass_flow_kg_s = models::orifice_mass_flow_kg_s(p.pressure_Pa, p.orifice_diameter_m, p.discharge_coefficient, w);
   t.grain_diameter_m = p.grain_diameter_m;
   t.grain_density_kg_m3 = p.grain_density_kg_m3;
   t.abrasive_mass_flow_kg_s = p.abrasive_mass_flow_kg_s;
@@ -134,7 +134,8 @@ inline tube_flow_inputs tube_inputs_of(const kerf_process& p) {
 /// The classical models' inputs at a process point (`base` supplies what the process does not:
 /// the models' own constants, the jet diameter, the flow stress), with the grain speed at the
 /// tube exit given (the tube model's, for the same point).
-inline classical_kerf_inputs classical_inputs_of(const kerf_process& p, real grain_speed_m_s, classical_kerf_inputs base = {}) {
+inline models::classical_kerf_inputs classical_inputs_of(const kerf_process& p, real grain_speed_m_s,
+                                                        models::classical_kerf_inputs base = {}) {
   base.pressure_Pa = p.pressure_Pa;
   base.orifice_diameter_m = p.orifice_diameter_m;
   base.tube_diameter_m = p.tube_diameter_m;
@@ -146,8 +147,8 @@ inline classical_kerf_inputs classical_inputs_of(const kerf_process& p, real gra
 }
 
 /// The default grid of the kerf case: 10 um cells over +-(profile support + 0.3 mm).
-inline kerf_grid kerf_grid_for(real support_radius_m, real cell_m = units::um(10)) {
-  kerf_grid g;
+inline models::kerf_grid kerf_grid_for(real support_radius_m, real cell_m = units::um(10)) {
+  models::kerf_grid g;
   g.cell_m = cell_m;
   g.half_width_m = support_radius_m + units::mm(0.3);
   return g;
@@ -155,8 +156,9 @@ inline kerf_grid kerf_grid_for(real support_radius_m, real cell_m = units::um(10
 
 /// The water sheet in the kerf for a process point, its tube run and the radius of the jet the
 /// sheet spreads from (its width is twice that).
-inline KerfWaterSheet kerf_water_of(const kerf_process& p, const tube_flow_inputs& t, const tube_flow_result& tube, real jet_radius_m) {
-  kerf_water_inputs w;
+inline models::KerfWaterSheet kerf_water_of(const kerf_process& p, const models::tube_flow_inputs& t, const models::tube_flow_result& tube,
+                                            real jet_radius_m) {
+  models::kerf_water_inputs w;
   w.water_speed_m_s = tube.exit_water_speed_m_s;
   w.grain_speed_m_s = tube.exit_grain_speed_m_s;
   w.water_mass_flow_kg_s = t.water_mass_flow_kg_s;
@@ -167,7 +169,7 @@ inline KerfWaterSheet kerf_water_of(const kerf_process& p, const tube_flow_input
   w.grain_density_kg_m3 = p.grain_density_kg_m3;
   w.water_density_kg_m3 = t.water_density_kg_m3;
   w.water_viscosity_Pa_s = t.water_viscosity_Pa_s;
-  KerfWaterSheet sheet(w);
+  models::KerfWaterSheet sheet(w);
   sheet.set_interference(p.grain_interference);
   return sheet;
 }
@@ -177,36 +179,36 @@ inline KerfWaterSheet kerf_water_of(const kerf_process& p, const tube_flow_input
 /// the jet and the width of the kerf's water sheet).
 template <class P>
 kerf_case_result run_kerf_case_with(const kerf_process& p, const P& profile, real cell_m = units::um(10)) {
-  static_assert(JetProfile<P>, "awj: P does not model awj::models::JetProfile");
+  static_assert(models::JetProfile<P>, "awj: P does not model awj::models::JetProfile");
   kerf_case_result r;
-  const tube_flow_inputs t = tube_inputs_of(p);
+  const models::tube_flow_inputs t = tube_inputs_of(p);
   r.water_speed_m_s = t.water_speed_m_s;
   r.water_mass_flow_kg_s = t.water_mass_flow_kg_s;
-  tube_flow_options o;
+  models::tube_flow_options o;
   o.profile_points = 77;  // every mm of the 76.2 mm tube
-  r.tube = accelerate_grains(t, o);
-  r.jet_radius_m = yanaida_radius_m(p.tube_diameter_m, p.spreading_coefficient, p.standoff_m);
-  r.impact_force_N = momber_impact_force_N(t.water_density_kg_m3, p.tube_diameter_m, r.tube.exit_water_speed_m_s);
+  r.tube = models::accelerate_grains(t, o);
+  r.jet_radius_m = models::yanaida_radius_m(p.tube_diameter_m, p.spreading_coefficient, p.standoff_m);
+  r.impact_force_N = models::momber_impact_force_N(t.water_density_kg_m3, p.tube_diameter_m, r.tube.exit_water_speed_m_s);
   real sheet_radius_m = r.jet_radius_m;
   if constexpr (requires(const P& q, real R) {
                   { q.equivalent_radius_m(R) } -> std::convertible_to<real>;
                 })
     sheet_radius_m = profile.equivalent_radius_m(r.jet_radius_m);
-  const KerfWaterSheet sheet = kerf_water_of(p, t, r.tube, sheet_radius_m);
+  const models::KerfWaterSheet sheet = kerf_water_of(p, t, r.tube, sheet_radius_m);
   r.kerf_water_decay_length_m = sheet.decay_length_m();
   r.kerf_water_friction = sheet.fanning_friction(r.tube.exit_water_speed_m_s);
-  const kerf_grid grid = kerf_grid_for(profile.support_radius_m(r.jet_radius_m), cell_m);
-  kerf_pass pass;
+  const models::kerf_grid grid = kerf_grid_for(profile.support_radius_m(r.jet_radius_m), cell_m);
+  models::kerf_pass pass;
   pass.grain_speed_m_s = r.tube.exit_grain_speed_m_s;
   pass.abrasive_mass_flow_kg_s = p.abrasive_mass_flow_kg_s;
   pass.traverse_speed_m_s = p.traverse_speed_m_s;
   pass.jet_radius_m = r.jet_radius_m;
   if (p.repeated_impacts) {
-    KerfSection<wear::RepeatedImpacts<wear::FinnieBitter>, P, KerfWaterSheet> section(wear::RepeatedImpacts<wear::FinnieBitter>(p.erosion), profile,
-                                                                                      sheet, grid, p.grain_diameter_m);
+    using law = wear::RepeatedImpacts<wear::FinnieBitter>;
+    models::KerfSection<law, P, models::KerfWaterSheet> section(law(p.erosion), profile, sheet, grid, p.grain_diameter_m);
     r.kerf = section.cut(pass);
   } else {
-    KerfSection<wear::FinnieBitter, P, KerfWaterSheet> section(p.erosion, profile, sheet, grid, p.grain_diameter_m);
+    models::KerfSection<wear::FinnieBitter, P, models::KerfWaterSheet> section(p.erosion, profile, sheet, grid, p.grain_diameter_m);
     r.kerf = section.cut(pass);
   }
   return r;
@@ -216,8 +218,8 @@ kerf_case_result run_kerf_case_with(const kerf_process& p, const P& profile, rea
 /// DivergentBoreJet::for_spreading) or the Yanaida cone with the parabolic profile.
 inline kerf_case_result run_kerf_case(const kerf_process& p, real cell_m = units::um(10)) {
   p.validate();
-  if (p.jet == kerf_jet::yanaida_cone) return run_kerf_case_with(p, ParabolicProfile{}, cell_m);
-  return run_kerf_case_with(p, DivergentBoreJet::for_spreading(p.tube_diameter_m, p.spreading_coefficient, p.standoff_m), cell_m);
+  if (p.jet == kerf_jet::yanaida_cone) return run_kerf_case_with(p, models::ParabolicProfile{}, cell_m);
+  return run_kerf_case_with(p, models::DivergentBoreJet::for_spreading(p.tube_diameter_m, p.spreading_coefficient, p.standoff_m), cell_m);
 }
 
 /// Run the whole chain for one process point with the Yanaida cone of radius R and the flux
@@ -231,7 +233,7 @@ kerf_case_result run_kerf_case(const kerf_process& p, real cell_m = units::um(10
 /// standoff (NozzleJet), their speeds scaled to the process point's tube model.
 inline kerf_case_result run_kerf_case(const kerf_process& p, const dem::recorded_exits& exits, real cell_m = units::um(10)) {
   p.validate();
-  return run_kerf_case_with(p, NozzleJet(exits, p.standoff_m, p.grain_density_kg_m3), cell_m);
+  return run_kerf_case_with(p, models::NozzleJet(exits, p.standoff_m, p.grain_density_kg_m3), cell_m);
 }
 
 /// Bisect the erosion flow stress (Finnie's p and Bitter's eps = p, log scale) so that the point
@@ -249,4 +251,4 @@ inline real calibrate_erosion_flow_stress_Pa(kerf_process p, real target_depth_m
   return std::sqrt(lo * hi);
 }
 
-}  // namespace awj::models
+}  // namespace awj::cases

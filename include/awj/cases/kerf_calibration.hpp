@@ -1,4 +1,4 @@
-// awj/models/kerf_calibration.hpp: the kerf case's one calibrated constant, with its provenance.
+// awj/cases/kerf_calibration.hpp: the kerf case's one calibrated constant, with its provenance.
 //
 // What:   the erosion flow stress of C45, Finnie's p in wear::FinnieBitter with Bitter's
 //         deformation factor eps = p (Hashish's choice), Pa. Finnie's p is the flow pressure at
@@ -13,16 +13,16 @@
 //         (divergent_jet.hpp: the bore with the grains' spread, sigma_theta = tan(2 deg) / 2), the
 //         sheet's grains intercepting a fraction of those arriving (grain-grain interference),
 //         10 um grid.
-// How:    `kerf_sweep --calibrate` bisects the flow stress until models::run_kerf_case(kerf_process{})
+// How:    `kerf_sweep --calibrate` bisects the flow stress until cases::run_kerf_case(kerf_process{})
 //         cuts 19.198 mm (1e-5 relative) and prints the value; the test "models: the stored kerf
 //         calibration reproduces the base-point depth" re-checks it.
 // Change this value only by rerunning that command after a change of the model or its defaults.
 #pragma once
 #include "../core/types.hpp"
 
-namespace awj::models {
+namespace awj::cases {
 
 inline constexpr real kerf_calibration_depth_mm = 19.198;  ///< study, base point
 inline constexpr real kerf_calibrated_flow_stress_Pa = 2.66955e9;  ///< Pa, kerf_sweep --calibrate (10 um grid)
 
-}  // namespace awj::models
+}  // namespace awj::cases
