@@ -10,7 +10,8 @@
 // Output: DIR/front.csv (t_s, front_m, T, Z with T = t sqrt(2 g / a), Z = front / a) and
 // DIR/frames/frame_NNNN.vtu with DIR/frames.pvd, and DIR/front.png (scripts/plot_dam_break.py). The sound speed is 20 sqrt(2 g a) (Mach ~ 0.1:
 // the weakly-compressible practice for a Froude-scaled flow; see docs/sph.md), Tait, Wendland C2,
-// Fourtakas delta-SPH, Adami walls.
+// Fourtakas delta-SPH, Adami walls (the scene: awj/cases/dam_break.hpp).
+#include <awj/cases/dam_break.hpp>
 #include <awj/io/checkpoint_outputs.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/interrupt.hpp>
@@ -30,72 +31,36 @@
 #endif
 
 using namespace awj;
-using namespace awj::sph;
 
 template <int Dim>
 int run(const std::filesystem::path& out, int per_a, double T_end, double frame_dT, long long ckpt_every, const std::string& restart) {
-  // ---- parameters (SI) ----
-  const real a = 0.05715;                  // column width [m]
-  const real g = 9.81;                     // gravity [m/s^2]
-  const real c0 = 20 * std::sqrt(2 * g * a);  // sound speed [m/s]
-  const real rho0 = 1000;
-  const real tank_length = 5 * a, tank_height = 2.5 * a;
-  const real depth = 8.0 * a / per_a;      // 3D: periodic slice 8 dx deep
-
-  solver_options<Dim> s;
-  s.dx_m = a / per_a;
-  s.h_m = 1.5 * s.dx_m;
-  vec<Dim> gv = vec<Dim>::Zero();
-  gv[Dim - 1] = -g;
-  s.gravity_m_s2 = gv;
-  s.alpha = 0.02;
-  if constexpr (Dim == 3) {
-    s.periodic_axis = 1;
-    s.periodic_lo_m = 0;
-    s.periodic_hi_m = depth;
-  }
-  Solver<Dim, WendlandC2<Dim>, eos::Tait, Fourtakas2019<Dim>> sim({}, eos::Tait(rho0, c0), Fourtakas2019<Dim>(0.1, rho0, c0, gv), s);
-  vec<Dim> lo = vec<Dim>::Zero(), col = vec<Dim>::Zero(), tank = vec<Dim>::Zero();
-  col[0] = a; col[Dim - 1] = 2 * a;
-  tank[0] = tank_length; tank[Dim - 1] = tank_height;
-  if constexpr (Dim == 3) { col[1] = depth; tank[1] = depth; }
-  sim.add_fluid_box(lo, col, true);
-  ContainerBox<Dim> box{lo, tank, {}};
-  box.open[2 * (Dim - 1) + 1] = true;  // open top
-  if constexpr (Dim == 3) box.open[2] = box.open[3] = true;  // periodic across
-  sim.add_container(box);
+  cases::dam_break_run<Dim> scene(per_a);
+  auto& sim = scene.solver();
+  const real a = scene.a_m, dx = scene.options().dx_m;
 #ifdef _OPENMP
   // The solver runs its loops serially below parallel_threshold particles, but the neighbour
   // search forks its own threads: on the shared 2-core machine under load those fork/joins made
   // the default 3D run (5 328 particles) take 421 s on 2 threads against 63 s on 1. Small scenes
   // therefore run on one thread unless OMP_NUM_THREADS says otherwise (same results either way).
-  if (sim.size() < static_cast<std::size_t>(decltype(sim)::parallel_threshold) && std::getenv("OMP_NUM_THREADS") == nullptr)
+  if (sim.size() < static_cast<std::size_t>(cases::dam_break_run<Dim>::solver_type::parallel_threshold) && std::getenv("OMP_NUM_THREADS") == nullptr)
     omp_set_num_threads(1);
 #endif
 
   std::filesystem::create_directories(out / "frames");
   io::csv_table front({"t_s", "front_m", "T", "Z"});
   io::pvd_series pvd;
-  const real t_scale = std::sqrt(2 * g / a);
+  const real t_scale = scene.time_scale_per_s();
   const real t_end = T_end / t_scale;
   int frame = 0;
   real next_frame = 0;
   io::progress bar(t_end);
-  auto front_now = [&] {
-    real xf = 0;
-    const auto x = sim.positions();
-    const auto kd = sim.kinds();
-    for (std::size_t i = 0; i < sim.size(); ++i)
-      if (kd[i] == static_cast<std::uint8_t>(kind::fluid)) xf = std::max(xf, x[i][0] + 0.5 * s.dx_m);
-    return xf;
-  };
   auto write_frame = [&] {
     char name[64];
     std::snprintf(name, sizeof name, "frame_%04d.vtu", frame++);
     // every particle (fluid and wall, told apart by kind: sph::kind), drawn as spheres of half the
     // particle spacing (neighbours touch)
     std::vector<real> p(sim.pressures().begin(), sim.pressures().end());
-    const std::vector<real> radius(sim.size(), 0.5 * s.dx_m);
+    const std::vector<real> radius(sim.size(), 0.5 * dx);
     io::vtk_points<Dim>(sim.positions()).scalar("pressure_Pa", p).vector("velocity_m_s", sim.velocities()).scalar("radius_m", radius)
         .integer("id", sim.ids()).integer("kind", sim.kinds()).save(out / "frames" / name);
     pvd.add(sim.time_s(), std::string("frames/") + name);
@@ -125,7 +90,7 @@ int run(const std::filesystem::path& out, int per_a, double T_end, double frame_
   io::catch_interrupts();
   while (sim.time_s() < t_end) {
     if (sim.time_s() >= next_front) {
-      const real xf = front_now();
+      const real xf = scene.front_m();
       front.row({sim.time_s(), xf, sim.time_s() * t_scale, xf / a});
       next_front += 0.05 / t_scale;
     }
@@ -146,7 +111,7 @@ int run(const std::filesystem::path& out, int per_a, double T_end, double frame_
       }
     }
   }
-  const real xf = front_now();
+  const real xf = scene.front_m();
   front.row({sim.time_s(), xf, sim.time_s() * t_scale, xf / a});
   write_frame();
   front.save(out / "front.csv");

@@ -1,4 +1,5 @@
-// examples/kerf_sweep: the Table 2 sweeps of the reference study with the reduced kerf model.
+// examples/kerf_sweep: the Table 2 sweeps of the reference study with the reduced kerf model
+// (the runs, their tables and the classical models beside them: awj/cases/kerf_sweep.hpp).
 // One parameter at a time around the base point (360 MPa, 3 mm, 80 mm/min, 0.18 kg/min; the
 // pressure series at 0.12 kg/min as the study states): 5 + 5 + 5 + 4 = 19 cuts, of which the base
 // point appears in three sweeps (18 distinct runs + the pressure series' 360 MPa at 0.12 kg/min).
@@ -20,6 +21,7 @@
 // differ).
 #include <awj/awj.hpp>
 #include <awj/cases/kerf_case.hpp>
+#include <awj/cases/kerf_sweep.hpp>
 #include <awj/io/cli.hpp>
 #include <awj/io/json.hpp>
 #include <awj/io/plot.hpp>
@@ -33,36 +35,6 @@
 #include <exception>
 #include <string>
 #include <vector>
-
-namespace {
-#ifdef AWJ_HAVE_MPI
-// A kerf case's result as doubles, for the gather on rank 0: the scalars, then the profile and
-// the front. The tube's speed profile is not carried (the sweep writes only its exit speeds).
-std::vector<double> pack(const awj::cases::kerf_case_result& r) {
-  const auto& k = r.kerf;
-  std::vector<double> v{r.water_speed_m_s, r.water_mass_flow_kg_s, r.tube.exit_grain_speed_m_s, r.tube.exit_water_speed_m_s,
-                        r.tube.loading_ratio, r.jet_radius_m, r.impact_force_N, r.kerf_water_decay_length_m, r.kerf_water_friction,
-                        k.max_depth_m, k.top_width_m, static_cast<double>(k.steps), k.jet_lag_deg,
-                        static_cast<double>(k.y_m.size()), static_cast<double>(k.behind_jet_m.size())};
-  for (const auto* a : {&k.y_m, &k.depth_m, &k.behind_jet_m, &k.front_depth_m}) v.insert(v.end(), a->begin(), a->end());
-  return v;
-}
-awj::cases::kerf_case_result unpack(const double* p, std::size_t n) {
-  awj::cases::kerf_case_result r;
-  if (n < 15) throw awj::mpi_error("awj: kerf_sweep: a packed result of " + std::to_string(n) + " doubles (fewer than 15)");
-  r.water_speed_m_s = p[0], r.water_mass_flow_kg_s = p[1], r.tube.exit_grain_speed_m_s = p[2], r.tube.exit_water_speed_m_s = p[3];
-  r.tube.loading_ratio = p[4], r.jet_radius_m = p[5], r.impact_force_N = p[6], r.kerf_water_decay_length_m = p[7], r.kerf_water_friction = p[8];
-  auto& k = r.kerf;
-  k.max_depth_m = p[9], k.top_width_m = p[10], k.steps = static_cast<std::int64_t>(p[11]), k.jet_lag_deg = p[12];
-  const auto ny = static_cast<std::size_t>(p[13]), nf = static_cast<std::size_t>(p[14]);
-  if (n != 15 + 2 * ny + 2 * nf) throw awj::mpi_error("awj: kerf_sweep: a packed result of " + std::to_string(n) + " doubles for its sizes");
-  const double* q = p + 15;
-  for (auto* a : {&k.y_m, &k.depth_m}) a->assign(q, q + ny), q += ny;
-  for (auto* a : {&k.behind_jet_m, &k.front_depth_m}) a->assign(q, q + nf), q += nf;
-  return r;
-}
-#endif
-}  // namespace
 
 int main(int argc, char** argv) try {
   using namespace awj;
@@ -91,35 +63,9 @@ int main(int argc, char** argv) try {
     return 0;
   }
 
-  struct run {
-    std::string sweep;
-    cases::kerf_process p;
-    cases::kerf_case_result r;
-  };
-  std::vector<run> runs;
   cases::kerf_process base;
   if (cone) base.jet = cases::kerf_jet::yanaida_cone;
-  for (double MPa : {200.0, 240.0, 280.0, 320.0, 360.0}) {
-    run r{"pressure", base, {}};
-    r.p.pressure_Pa = units::MPa(MPa);
-    r.p.abrasive_mass_flow_kg_s = units::kg_per_min(0.12);  // the study's pressure series
-    runs.push_back(r);
-  }
-  for (double mm : {2.0, 3.0, 4.0, 5.0, 6.0}) {
-    run r{"standoff", base, {}};
-    r.p.standoff_m = units::mm(mm);
-    runs.push_back(r);
-  }
-  for (double mm_min : {80.0, 120.0, 160.0, 200.0, 240.0}) {
-    run r{"traverse", base, {}};
-    r.p.traverse_speed_m_s = units::mm_per_min(mm_min);
-    runs.push_back(r);
-  }
-  for (double kg_min : {0.045, 0.090, 0.135, 0.180}) {
-    run r{"abrasive", base, {}};
-    r.p.abrasive_mass_flow_kg_s = units::kg_per_min(kg_min);
-    runs.push_back(r);
-  }
+  std::vector<cases::kerf_sweep_run> runs = cases::table2_sweeps(base);
 
   dem::recorded_exits exits;
   if (!exits_file.empty()) exits = dem::load_recorded_exits(exits_file);
@@ -144,7 +90,8 @@ int main(int argc, char** argv) try {
     return r;
   };
 #ifdef AWJ_HAVE_MPI
-  const std::vector<cases::kerf_case_result> results = mpi::run_spread<cases::kerf_case_result>(env.comm(), runs.size(), one, pack, unpack);
+  const std::vector<cases::kerf_case_result> results = mpi::run_spread<cases::kerf_case_result>(env.comm(), runs.size(), one, cases::pack_kerf_result,
+                                                                                                  cases::unpack_kerf_result);
   if (!root) return 0;  // rank 0 writes everything
   for (std::size_t i = 0; i < runs.size(); ++i) runs[i].r = results[i];
   const int ranks = env.size();
@@ -155,50 +102,27 @@ int main(int argc, char** argv) try {
 #endif
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  io::csv_table table({"sweep", "pressure_MPa", "abrasive_kg_min", "traverse_mm_min", "standoff_mm", "depth_mm", "top_width_mm", "jet_lag_deg"});
-  io::csv_table profiles({"sweep", "run", "y_mm", "depth_mm"});
-  io::csv_table fronts({"sweep", "run", "behind_jet_mm", "depth_mm"});
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& [sweep, p, r] = runs[i];
-    table.row_text({sweep, io::csv_table::format(units::to_MPa(p.pressure_Pa)), io::csv_table::format(units::to_kg_per_min(p.abrasive_mass_flow_kg_s)),
-                    io::csv_table::format(units::to_mm_per_min(p.traverse_speed_m_s)), io::csv_table::format(units::to_mm(p.standoff_m)),
-                    io::csv_table::format(units::to_mm(r.kerf.max_depth_m)), io::csv_table::format(units::to_mm(r.kerf.top_width_m)),
-                    io::csv_table::format(r.kerf.jet_lag_deg)});
-    // every 20th point of the front is enough for a picture
-    for (std::size_t j = 0; j < r.kerf.front_depth_m.size(); j += 20)
-      fronts.row_text({sweep, std::to_string(i), io::csv_table::format(units::to_mm(r.kerf.behind_jet_m[j])),
-                       io::csv_table::format(units::to_mm(r.kerf.front_depth_m[j]))});
-    for (std::size_t j = 0; j < r.kerf.y_m.size(); ++j)
-      profiles.row_text({sweep, std::to_string(i), io::csv_table::format(units::to_mm(r.kerf.y_m[j])),
-                         io::csv_table::format(units::to_mm(r.kerf.depth_m[j]))});
+  const cases::kerf_sweep_tables tables = cases::sweep_tables(runs);
+  for (const auto& [sweep, p, r] : runs)
     std::printf("%-9s p %5.0f MPa  h %3.0f mm  u %5.0f mm/min  ma %.3f kg/min : grain %.0f m/s, R %.3f mm -> depth %7.3f mm, top width %.3f mm, jet lag %.1f deg\n",
                 sweep.c_str(), units::to_MPa(p.pressure_Pa), units::to_mm(p.standoff_m), units::to_mm_per_min(p.traverse_speed_m_s),
                 units::to_kg_per_min(p.abrasive_mass_flow_kg_s), r.tube.exit_grain_speed_m_s, units::to_mm(r.jet_radius_m),
                 units::to_mm(r.kerf.max_depth_m), units::to_mm(r.kerf.top_width_m), r.kerf.jet_lag_deg);
-  }
   // The classical models at every run's process point and tube-exit grain speed; Hashish's C_f
   // fitted once, at the base point (the first run of the standoff series is 2 mm: take the base
   // process itself).
   const cases::kerf_case_result base_run = run_one(base);
-  const double friction_per_s = models::hashish1989_friction_for_depth_per_s(cases::classical_inputs_of(base, base_run.tube.exit_grain_speed_m_s),
-                                                                            units::mm(cases::kerf_calibration_depth_mm));
-  io::csv_table classical({"sweep", "run", "hashish_depth_mm", "zeng_kim_depth_mm"});
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    models::classical_kerf_inputs in = cases::classical_inputs_of(runs[i].p, runs[i].r.tube.exit_grain_speed_m_s);
-    in.hashish.friction_per_s = friction_per_s;
-    classical.row_text({runs[i].sweep, std::to_string(i), io::csv_table::format(units::to_mm(models::hashish1989_depth_m(in).depth_m)),
-                        io::csv_table::format(units::to_mm(models::zeng_kim1993_depth_m(in)))});
-  }
-  classical.save(out + "/classical.csv");
-  table.save(out + "/kerf_sweep.csv");
-  profiles.save(out + "/profiles.csv");
-  fronts.save(out + "/fronts.csv");
+  const cases::kerf_sweep_classical classical = cases::classical_beside(runs, base, base_run.tube.exit_grain_speed_m_s);
+  classical.table.save(out + "/classical.csv");
+  tables.runs.save(out + "/kerf_sweep.csv");
+  tables.profiles.save(out + "/profiles.csv");
+  tables.fronts.save(out + "/fronts.csv");
   io::json_object s;
   s.set("runs", static_cast<long long>(runs.size())).set("wall_seconds", seconds).set("cell_um", cell_um).set("ranks", static_cast<long long>(ranks));
   s.set("jet", !exits_file.empty() ? std::string("nozzle exits") : cone ? std::string("Yanaida cone, parabolic profile") : std::string("divergent bore"));
   if (!exits_file.empty()) s.set("exits_file", exits_file).set("exits", static_cast<long long>(exits.grains.size()));
   s.set("erosion_flow_stress_Pa", base.erosion.flow_stress_Pa()).set("calibration_depth_mm", cases::kerf_calibration_depth_mm);
-  s.set("hashish_friction_per_s_fitted_at_base_point", friction_per_s);
+  s.set("hashish_friction_per_s_fitted_at_base_point", classical.hashish_friction_per_s);
   s.save(out + "/summary.json");
   std::printf("%zu runs in %.1f s -> %s/kerf_sweep.csv, profiles.csv, fronts.csv, classical.csv, summary.json\n", runs.size(), seconds, out.c_str());
 

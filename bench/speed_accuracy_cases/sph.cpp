@@ -1,6 +1,6 @@
 // bench/speed_accuracy_cases/sph.cpp: the SPH cases of bench/speed_accuracy.
-//   dam_break  : Martin & Moyce (1952), column a x 2a (a = 57.15 mm) in a 5a channel, the set-up of
-//                examples/dam_break.cpp and of the test "sph: 2D dam break front follows Martin &
+//   dam_break  : Martin & Moyce (1952), column a x 2a (a = 57.15 mm) in a 5a channel, the scene of
+//                examples/dam_break.cpp (cases::dam_break_run) and of the test "sph: 2D dam break front follows Martin &
 //                Moyce (1952)" (Tait at c0 = 20 sqrt(2 g a), Wendland C2, Fourtakas delta = 0.1,
 //                alpha = 0.02). Error: RMS over the measured points the 5a channel reaches
 //                (T = 0.832, 1.997, 3.345) of Z - Z_measured, Z = front / a. 2D at several dx
@@ -8,6 +8,7 @@
 //   poiseuille : Morris, Fox & Zhu (1997) start-up flow, d = 1 mm, nu = 1e-6, f = 2e-4, t = 0.25 s;
 //                relative L2 velocity error against the analytic series (the set-up of the test
 //                "sph: Poiseuille flow (Morris 1997) ...").
+#include <awj/cases/dam_break.hpp>
 #include <awj/sph.hpp>
 #include <cmath>
 
@@ -17,7 +18,6 @@ namespace sa {
 namespace {
 using namespace awj;
 using namespace awj::sph;
-constexpr real g = 9.81;
 
 struct dam_result {
   double rms_dZ = 0;
@@ -27,44 +27,10 @@ struct dam_result {
 
 template <int Dim>
 dam_result dam_break(int per_a) {
-  const real a = 0.05715, c0 = 20 * std::sqrt(2 * g * a), rho0 = 1000;
-  const real depth = 8.0 * a / per_a;
-  solver_options<Dim> s;
-  s.dx_m = a / per_a;
-  s.h_m = 1.5 * s.dx_m;
-  vec<Dim> gv = vec<Dim>::Zero();
-  gv[Dim - 1] = -g;
-  s.gravity_m_s2 = gv;
-  s.alpha = 0.02;
-  if constexpr (Dim == 3) {
-    s.periodic_axis = 1;
-    s.periodic_lo_m = 0;
-    s.periodic_hi_m = depth;
-  }
-  Solver<Dim, WendlandC2<Dim>, eos::Tait, Fourtakas2019<Dim>> sim({}, eos::Tait(rho0, c0), Fourtakas2019<Dim>(0.1, rho0, c0, gv), s);
-  vec<Dim> lo = vec<Dim>::Zero(), col = vec<Dim>::Zero(), tank = vec<Dim>::Zero();
-  col[0] = a;
-  col[Dim - 1] = 2 * a;
-  tank[0] = 5 * a;
-  tank[Dim - 1] = 2.5 * a;
-  if constexpr (Dim == 3) {
-    col[1] = depth;
-    tank[1] = depth;
-  }
-  sim.add_fluid_box(lo, col, true);
-  ContainerBox<Dim> box{lo, tank, {}};
-  box.open[2 * (Dim - 1) + 1] = true;
-  if constexpr (Dim == 3) box.open[2] = box.open[3] = true;
-  sim.add_container(box);
-  const real t_scale = std::sqrt(2 * g / a);
-  auto Z = [&] {
-    real xf = 0;
-    const auto x = sim.positions();
-    const auto kd = sim.kinds();
-    for (std::size_t i = 0; i < sim.size(); ++i)
-      if (kd[i] == static_cast<std::uint8_t>(kind::fluid)) xf = std::max(xf, x[i][0] + 0.5 * s.dx_m);
-    return xf / a;
-  };
+  cases::dam_break_run<Dim> scene(per_a);  // the scene of examples/dam_break
+  auto& sim = scene.solver();
+  const real t_scale = scene.time_scale_per_s();
+  auto Z = [&] { return scene.front_m() / scene.a_m; };
   // docs/reference-data.md (Martin & Moyce 1952 via PySPH's db_exp_data.py); the later points lie
   // beyond the 5a channel
   const double T_meas[] = {0.832, 1.997, 3.345}, Z_meas[] = {1.217, 2.292, 4.134};

@@ -33,6 +33,7 @@
 #include "../fem/material.hpp"
 #include "../fem/mesh.hpp"
 #include "../fem/solver.hpp"
+#include "c45.hpp"
 
 namespace awj::cases {
 
@@ -58,19 +59,7 @@ struct plate_stream_case {
   fem::JohnsonCook1983::parameters jc = c45();
 
   /// C45 of docs/reference-data.md: Jaspers & Dautzenberg 2002 Johnson-Cook, E 210 GPa, nu 0.30, c_p 486.
-  static fem::JohnsonCook1983::parameters c45() {
-    fem::JohnsonCook1983::parameters p;
-    p.E_Pa = 210e9;
-    p.poisson = 0.30;
-    p.A_Pa = 553.1e6;
-    p.B_Pa = 600.8e6;
-    p.n = 0.234;
-    p.C = 0.0134;
-    p.m = 1.0;
-    p.melt_K = 1733;
-    p.specific_heat_J_kgK = 486;
-    return p;
-  }
+  static fem::JohnsonCook1983::parameters c45() { return c45_johnson_cook(); }
 };
 
 struct plate_stream_sample {
@@ -138,10 +127,8 @@ inline plate_stream_result run_plate_stream(const plate_stream_case& c) {
   fem::solver_options opt;
   opt.hourglass_energy_limit = c.hourglass_limit;
   opt.hourglass_kinetic_limit = c.hourglass_kinetic_limit;
-  using plate_solver = fem::Solver<fem::JohnsonCook1983, eos::MieGruneisen, fem::FlanaganBelytschkoStiffness1981, fem::JohnsonCookDamage1985>;
-  // Mie-Gruneisen steel of docs/reference-data.md (c0 4569, s 1.49, gamma0 2.17), density 7850
-  plate_solver s(std::move(mesh), fem::JohnsonCook1983(c.jc), eos::MieGruneisen(7850, 4569, 1.49, 2.17), fem::FlanaganBelytschkoStiffness1981(0.05),
-                 fem::JohnsonCookDamage1985(fem::JohnsonCookDamage1985::steel_1045()), opt);
+  // the C45 workpiece (c45.hpp) with the case's Johnson-Cook parameters
+  c45_solver s = c45_workpiece(std::move(mesh), opt, c.jc);
   s.non_reflecting_faces([](const vec3&, const vec3& n) { return n.z() < 0.5; });  // sides and bottom
 
   plate_stream_result r;
