@@ -183,59 +183,29 @@ class DemDecomposition {
     std::vector<grain_state> mine;
     for (std::size_t i = 0; i < ids.size(); ++i)
       if (owned_[i]) mine.push_back({ids[i], x[i], v[i], w[i]});
-    const int nb = static_cast<int>(mine.size() * sizeof(grain_state));
-    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-    detail::check(MPI_Gather(&nb, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather");
-    int total = 0;
-    if (rank_ == root)
-      for (int r = 0; r < size_; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-    std::vector<grain_state> all(static_cast<std::size_t>(total) / sizeof(grain_state));
-    detail::check(MPI_Gatherv(mine.data(), nb, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm_), "MPI_Gatherv");
-    std::sort(all.begin(), all.end(), [](const grain_state& a, const grain_state& b) { return a.id < b.id; });
-    return all;
+    return detail::gather_by_id(comm_, mine, root);
   }
 
   // ---- checkpoint ----
   /// Writes piece-<rank>.awjckpt per rank and manifest.txt (rank 0) into dir. Collective; a rank
   /// that fails is reported on every rank (mpi_error naming the rank and the file).
   void save(const std::filesystem::path& dir) {
-    std::string failure;
-    const std::filesystem::path piece = dir / detail::checkpoint_piece_name(rank_);
-    long long count = 0;
-    try {
-      if (rank_ == 0) std::filesystem::create_directories(dir);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, dir, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    collect_records();  // undelivered impacts and sliding records go in the pieces, by owner
-    try {
+    detail::save_checkpoint(comm_, dir, manifest_magic, [&](const std::filesystem::path& piece) {
+      collect_records();  // undelivered impacts and sliding records go in the pieces, by owner
       io::checkpoint_writer w;
       s_.save(w, "dem");
       w.vector("mpi.impacts", impacts_);
       w.vector("mpi.slides", slides_);
       store_type mine;
-      const auto& g = s_.grains();
-      std::vector<unsigned char> row(rows::bytes);
-      for (std::size_t i = 0; i < g.size(); ++i)
-        if (owned_[i]) {
-          const std::size_t k = mine.push_back();
-          rows::pack(g, i, row.data());
-          rows::unpack(mine, k, row.data());
-        }
-      count = static_cast<long long>(mine.size());
+      detail::append_rows(mine, s_.grains(), owned_);
       w.soa("mpi.grains", mine);
       std::vector<pair_history> recs;
       s_.contact_histories(recs);
       std::erase_if(recs, [&](const pair_history& r) { return !owns(r.lo); });
       w.bytes("mpi.histories", recs.data(), recs.size() * sizeof(pair_history));
-      w.value<std::int32_t>("mpi.rank", rank_);
-      w.value<std::int32_t>("mpi.ranks", size_);
-      w.save(piece);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, piece, e);
-    }
-    detail::finish_checkpoint(comm_, dir, manifest_magic, count, failure);
+      detail::write_piece(w, comm_, piece);
+      return static_cast<long long>(mine.size());
+    });
   }
 
   /// Restores a checkpoint written by save() on any rank count into solvers built with the same
@@ -243,58 +213,29 @@ class DemDecomposition {
   /// the manifest is missing, corrupt or inconsistent (mpi_error naming the rank and the file).
   void load(const std::filesystem::path& dir) {
     std::string failure;
-    const std::filesystem::path mpath = dir / "manifest.txt";
-    std::vector<std::pair<std::string, long long>> pieces;
-    try {
-      pieces = detail::read_checkpoint_manifest(mpath, manifest_magic, "a DEM checkpoint manifest");
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, mpath, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    const int n = static_cast<int>(pieces.size());
+    const auto pieces = detail::load_manifest(comm_, dir, manifest_magic, "a DEM checkpoint manifest");
     store_type mine;
     std::vector<pair_history> recs;
     std::unique_ptr<io::checkpoint_reader> state;
-    std::vector<unsigned char> row(rows::bytes);
-    std::filesystem::path at, state_at;
+    std::filesystem::path at;
     std::vector<dem::wall_impact> impacts;
     std::vector<dem::wall_slide> slides;
     try {
-      // grains from pieces rank, rank + size, ...; the solver's state (time, walls, counters:
-      // the same in every piece) from the first of them, or from piece rank mod n
-      auto open = [&](int piece) {
-        at = dir / pieces[static_cast<std::size_t>(piece)].first;
-        auto r = std::make_unique<io::checkpoint_reader>(at);
-        if (r->template value<std::int32_t>("mpi.ranks") != n || r->template value<std::int32_t>("mpi.rank") != piece)
-          throw io_error(at.string(), "piece of another checkpoint (its rank or rank count differ from the manifest)");
-        return r;
-      };
-      for (int k = rank_; k < n; k += size_) {
-        auto r = open(k);
-        store_type g;
-        r->soa("mpi.grains", g);
-        if (static_cast<long long>(g.size()) != pieces[static_cast<std::size_t>(k)].second)
-          throw io_error(at.string(), "grain count differs from the manifest");
-        const auto& hb = r->bytes("mpi.histories");
+      // grains, histories and records from pieces rank, rank + size, ...; the solver's state
+      // (time, walls, counters: the same in every piece) from the first of them
+      state = detail::read_pieces(comm_, dir, pieces, "mpi.grains", "grain", mine, at, [&](io::checkpoint_reader& r) {
+        const auto& hb = r.bytes("mpi.histories");
         if (hb.size() % sizeof(pair_history)) throw io_error(at.string(), "contact history section of the wrong size");
         const std::size_t nr = hb.size() / sizeof(pair_history), r0 = recs.size();
         recs.resize(r0 + nr);
         if (nr) std::memcpy(static_cast<void*>(recs.data() + r0), hb.data(), hb.size());
-        const auto imp = r->template vector<dem::wall_impact>("mpi.impacts");
-        const auto sl = r->template vector<dem::wall_slide>("mpi.slides");
+        const auto imp = r.template vector<dem::wall_impact>("mpi.impacts");
+        const auto sl = r.template vector<dem::wall_slide>("mpi.slides");
         impacts.insert(impacts.end(), imp.begin(), imp.end());
         slides.insert(slides.end(), sl.begin(), sl.end());
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          const std::size_t j = mine.push_back();
-          rows::pack(g, i, row.data());
-          rows::unpack(mine, j, row.data());
-        }
-        if (!state) state = std::move(r), state_at = at;
-      }
-      if (!state) state = open(rank_ % n), state_at = at;
+      });
       // the solver's section checked on a copy of the scene (a scene with other walls is refused
       // here, before any rank changes its solver)
-      at = state_at;
       solver_type probe(s_);
       probe.load(*state, "dem");
     } catch (const std::exception& e) {
@@ -317,7 +258,6 @@ class DemDecomposition {
 
  private:
   static constexpr const char* manifest_magic = "awj DEM checkpoint manifest 1";
-  /// "awj: rank r: <file>: <what went wrong>" (the file once, also when the error names it).
 
   bool owns(id_t id) const {
     const auto ids = s_.ids();
@@ -427,11 +367,7 @@ class DemDecomposition {
         gid.push_back(static_cast<std::uint64_t>(ids[i]));
       }
     // the measured imbalance of the boxes as they are
-    double local = 0, sum = 0, mx = 0;
-    for (real v : w) local += v;
-    detail::check(MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
-    detail::check(MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
-    imbalance_ = sum > 0 ? mx / (sum / size_) : 1.0;
+    imbalance_ = detail::measured_imbalance(comm_, w);
     std::vector<int> dest;
     if (force_partition || imbalance_ > opt_.rebalance_threshold) {
       dest = rcb_.partition(pts, w, gid);
@@ -466,7 +402,7 @@ class DemDecomposition {
       const std::vector<unsigned char> got = detail::exchange_bytes(comm_, send, counts, displs);
       receive(got, counts, displs, own, own_recs, source);
     }
-    sort_by_id(own);
+    detail::sort_by_id(own);
     std::sort(own_recs.begin(), own_recs.end(),
               [](const pair_history& a, const pair_history& b) { return a.lo < b.lo || (a.lo == b.lo && a.hi < b.hi); });
     // ghosts: every owned grain to the ranks whose box is within W of it
@@ -495,15 +431,10 @@ class DemDecomposition {
     }
     // the rank's store: owned and ghosts, in id order
     const std::size_t no = own.size(), ng = ghosts.size();
-    std::vector<unsigned char> row(rows::bytes);
-    for (std::size_t k = 0; k < ng; ++k) {
-      const std::size_t j = own.push_back();
-      rows::pack(ghosts, k, row.data());
-      rows::unpack(own, j, row.data());
-    }
+    detail::append_rows(own, ghosts);
     std::vector<int> owner(no + ng, rank_);
     for (std::size_t k = 0; k < ng; ++k) owner[no + k] = ghost_owner[k];
-    const std::vector<index_t> order = id_order(own);
+    const std::vector<index_t> order = detail::id_order(own);
     own.permute(std::span<const index_t>(order));
     owned_.assign(no + ng, 0);
     std::vector<int> owner_sorted(no + ng);
@@ -528,18 +459,6 @@ class DemDecomposition {
     x_layer_.assign(nx.begin(), nx.end());
   }
 
-  static std::vector<index_t> id_order(const store_type& g) {
-    const auto ids = g.template span<awj::field::id>();
-    std::vector<index_t> order(ids.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<index_t>(i);
-    std::sort(order.begin(), order.end(), [&](index_t a, index_t b) { return ids[static_cast<std::size_t>(a)] < ids[static_cast<std::size_t>(b)]; });
-    return order;
-  }
-  static void sort_by_id(store_type& g) {
-    const std::vector<index_t> order = id_order(g);
-    g.permute(std::span<const index_t>(order));
-  }
-
   /// The ghosts' positions, velocities and spins from their owners (9 doubles per grain).
   void exchange_ghost_states() {
     if (size_ == 1) return;
@@ -547,40 +466,17 @@ class DemDecomposition {
     const auto x = g.template span<typename solver_type::position>();
     const auto v = g.template span<typename solver_type::velocity>();
     const auto w = g.template span<dem::grain_field::angular_velocity>();
-    sbuf_.resize(static_cast<std::size_t>(size_));
-    rbuf_.resize(static_cast<std::size_t>(size_));
-    reqs_.clear();
-    for (int p = 0; p < size_; ++p) {
-      const auto& ri = recv_idx_[static_cast<std::size_t>(p)];
-      if (ri.empty()) continue;
-      auto& b = rbuf_[static_cast<std::size_t>(p)];
-      b.resize(9 * ri.size());
-      reqs_.emplace_back();
-      detail::check(MPI_Irecv(b.data(), static_cast<int>(b.size()), MPI_DOUBLE, p, 7301, comm_, &reqs_.back()), "MPI_Irecv");
-    }
-    for (int q = 0; q < size_; ++q) {
-      const auto& si = send_idx_[static_cast<std::size_t>(q)];
-      if (si.empty()) continue;
-      auto& b = sbuf_[static_cast<std::size_t>(q)];
-      b.resize(9 * si.size());
-      for (std::size_t k = 0; k < si.size(); ++k) {
-        const std::size_t i = static_cast<std::size_t>(si[k]);
-        for (int a = 0; a < 3; ++a) b[9 * k + a] = x[i][a], b[9 * k + 3 + a] = v[i][a], b[9 * k + 6 + a] = w[i][a];
-      }
-      reqs_.emplace_back();
-      detail::check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_DOUBLE, q, 7301, comm_, &reqs_.back()), "MPI_Isend");
-    }
-    detail::check(MPI_Waitall(static_cast<int>(reqs_.size()), reqs_.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
-    for (int p = 0; p < size_; ++p) {
-      const auto& ri = recv_idx_[static_cast<std::size_t>(p)];
-      const auto& b = rbuf_[static_cast<std::size_t>(p)];
-      for (std::size_t k = 0; k < ri.size(); ++k) {
-        const std::size_t i = static_cast<std::size_t>(ri[k]);
-        x[i] = vec3(b[9 * k], b[9 * k + 1], b[9 * k + 2]);
-        v[i] = vec3(b[9 * k + 3], b[9 * k + 4], b[9 * k + 5]);
-        w[i] = vec3(b[9 * k + 6], b[9 * k + 7], b[9 * k + 8]);
-      }
-    }
+    refresh_(
+        comm_, send_idx_, recv_idx_, 9,
+        [&](std::size_t i, double* b) {
+          for (int a = 0; a < 3; ++a) b[a] = x[i][a], b[3 + a] = v[i][a], b[6 + a] = w[i][a];
+        },
+        [&](std::size_t i, const double* b) {
+          x[i] = vec3(b[0], b[1], b[2]);
+          v[i] = vec3(b[3], b[4], b[5]);
+          w[i] = vec3(b[6], b[7], b[8]);
+        },
+        7301);
   }
 
   MPI_Comm comm_;
@@ -592,8 +488,7 @@ class DemDecomposition {
   std::vector<char> owned_;
   std::vector<vec3> x_layer_;
   std::vector<std::vector<index_t>> send_idx_, recv_idx_;
-  std::vector<std::vector<double>> sbuf_, rbuf_;
-  std::vector<MPI_Request> reqs_;
+  detail::ghost_refresh refresh_;
   std::vector<int> box_ranks_;
   std::vector<dem::wall_impact> scratch_impacts_;
   std::vector<dem::wall_slide> scratch_slides_;

@@ -357,16 +357,7 @@ class FemDecomposition {
   /// and each piece's owned element count) into dir. Collective; a failure on any rank is raised
   /// on every rank as mpi_error naming the rank and the file.
   void save(const std::filesystem::path& dir) {
-    std::string failure;
-    const std::filesystem::path piece = dir / detail::checkpoint_piece_name(rank_);
-    try {
-      if (rank_ == 0) std::filesystem::create_directories(dir);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, dir, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    const long long count = owned_element_count();
-    try {
+    detail::save_checkpoint(comm_, dir, manifest_magic, [&](const std::filesystem::path& piece) {
       io::checkpoint_writer w;
       solver_->save(w, "fem");
       w.vector("mpi.nodes", nodes_);
@@ -375,13 +366,9 @@ class FemDecomposition {
       w.vector("mpi.owned_elements", owned_element_);
       w.value<std::array<real, 3>>("mpi.eroded", std::array<real, 3>{eroded_ie_, eroded_ke_, eroded_m_});
       w.value<long long>("mpi.eroded_elements", eroded_n_);
-      w.value<std::int32_t>("mpi.rank", rank_);
-      w.value<std::int32_t>("mpi.ranks", size_);
-      w.save(piece);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, piece, e);
-    }
-    detail::finish_checkpoint(comm_, dir, manifest_magic, count, failure);
+      detail::write_piece(w, comm_, piece);
+      return static_cast<long long>(owned_element_count());
+    });
   }
 
   /// Restores a checkpoint written by save() on any rank count into a decomposition of the same
@@ -391,13 +378,7 @@ class FemDecomposition {
   void load(const std::filesystem::path& dir) {
     std::string failure;
     const std::filesystem::path mpath = dir / "manifest.txt";
-    std::vector<std::pair<std::string, long long>> pieces;
-    try {
-      pieces = detail::read_checkpoint_manifest(mpath, manifest_magic, "an FEM checkpoint manifest");
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, mpath, e);
-    }
-    detail::raise_everywhere(comm_, failure);
+    const auto pieces = detail::load_manifest(comm_, dir, manifest_magic, "an FEM checkpoint manifest");
     std::filesystem::path at = mpath;
     io::checkpoint_writer w;
     std::array<real, 3> eroded{0, 0, 0};
@@ -415,11 +396,8 @@ class FemDecomposition {
       };
       long long global_nodes = 0, global_elements = 0;
       for (int k = 0; k < n; ++k) {
-        at = dir / pieces[static_cast<std::size_t>(k)].first;
-        r.push_back(std::make_unique<io::checkpoint_reader>(at));
+        r.push_back(detail::open_piece(dir, pieces, k, at));
         const auto& rk = *r.back();
-        if (rk.template value<std::int32_t>("mpi.ranks") != n || rk.template value<std::int32_t>("mpi.rank") != k)
-          throw io_error(at.string(), "piece of another checkpoint (its rank or rank count differ from the manifest)");
         gn[k] = rk.template vector<index_t>("mpi.nodes");
         ge[k] = rk.template vector<index_t>("mpi.elements");
         const auto on = rk.template vector<unsigned char>("mpi.owned_nodes");
@@ -546,7 +524,6 @@ class FemDecomposition {
   };
 
   static constexpr const char* manifest_magic = "awj FEM checkpoint manifest 1";
-  /// "awj: rank r: <file>: <what went wrong>" (the file once, also when the error names it).
   /// The solver's message with its local "element N" and "node N" as global ids.
   std::string global_ids(const std::string& m) const {
     std::string out;

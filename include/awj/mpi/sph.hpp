@@ -212,16 +212,7 @@ class SphDecomposition {
     std::vector<particle_state> mine;
     for (std::size_t i = 0; i < ids.size(); ++i)
       if (owned_[i]) mine.push_back({ids[i], x[i], v[i], rho[i], p[i], m[i], kd[i]});
-    const int nb = static_cast<int>(mine.size() * sizeof(particle_state));
-    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-    detail::check(MPI_Gather(&nb, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather");
-    int total = 0;
-    if (rank_ == root)
-      for (int r = 0; r < size_; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-    std::vector<particle_state> all(static_cast<std::size_t>(total) / sizeof(particle_state));
-    detail::check(MPI_Gatherv(mine.data(), nb, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm_), "MPI_Gatherv");
-    std::sort(all.begin(), all.end(), [](const particle_state& a, const particle_state& b) { return a.id < b.id; });
-    return all;
+    return detail::gather_by_id(comm_, mine, root);
   }
 
   // ---- checkpoint ----
@@ -230,36 +221,15 @@ class SphDecomposition {
   /// Collective; a rank that fails is reported on every rank (mpi_error naming the rank and the
   /// file).
   void save(const std::filesystem::path& dir) {
-    std::string failure;
-    const std::filesystem::path piece = dir / detail::checkpoint_piece_name(rank_);
-    long long count = 0;
-    try {
-      if (rank_ == 0) std::filesystem::create_directories(dir);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, dir, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    try {
+    detail::save_checkpoint(comm_, dir, manifest_magic, [&](const std::filesystem::path& piece) {
       io::checkpoint_writer w;
       s_.save(w, "sph");
       store_type mine;
-      const auto& P = s_.particles();
-      std::vector<unsigned char> row(rows::bytes);
-      for (std::size_t i = 0; i < P.size(); ++i)
-        if (owned_[i]) {
-          const std::size_t k = mine.push_back();
-          rows::pack(P, i, row.data());
-          rows::unpack(mine, k, row.data());
-        }
-      count = static_cast<long long>(mine.size());
+      detail::append_rows(mine, s_.particles(), owned_);
       w.soa("mpi.particles", mine);
-      w.value<std::int32_t>("mpi.rank", rank_);
-      w.value<std::int32_t>("mpi.ranks", size_);
-      w.save(piece);
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, piece, e);
-    }
-    detail::finish_checkpoint(comm_, dir, manifest_magic, count, failure);
+      detail::write_piece(w, comm_, piece);
+      return static_cast<long long>(mine.size());
+    });
   }
 
   /// Restores a checkpoint written by save() on any rank count into solvers built with the same
@@ -268,46 +238,16 @@ class SphDecomposition {
   /// file).
   void load(const std::filesystem::path& dir) {
     std::string failure;
-    const std::filesystem::path mpath = dir / "manifest.txt";
-    std::vector<std::pair<std::string, long long>> pieces;
-    try {
-      pieces = detail::read_checkpoint_manifest(mpath, manifest_magic, "an SPH checkpoint manifest");
-    } catch (const std::exception& e) {
-      failure = detail::failure_at(rank_, mpath, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    const int n = static_cast<int>(pieces.size());
+    const auto pieces = detail::load_manifest(comm_, dir, manifest_magic, "an SPH checkpoint manifest");
     store_type mine, state_store;
     std::unique_ptr<io::checkpoint_reader> state;
-    std::vector<unsigned char> row(rows::bytes);
-    std::filesystem::path at, state_at;
+    std::filesystem::path at;
     try {
       // particles from pieces rank, rank + size, ...; the solver's state (time, step, counters:
-      // the same in every piece) from the first of them, or from piece rank mod n
-      auto open = [&](int piece) {
-        at = dir / pieces[static_cast<std::size_t>(piece)].first;
-        auto r = std::make_unique<io::checkpoint_reader>(at);
-        if (r->template value<std::int32_t>("mpi.ranks") != n || r->template value<std::int32_t>("mpi.rank") != piece)
-          throw io_error(at.string(), "piece of another checkpoint (its rank or rank count differ from the manifest)");
-        return r;
-      };
-      for (int k = rank_; k < n; k += size_) {
-        auto r = open(k);
-        store_type g;
-        r->soa("mpi.particles", g);
-        if (static_cast<long long>(g.size()) != pieces[static_cast<std::size_t>(k)].second)
-          throw io_error(at.string(), "particle count differs from the manifest");
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          const std::size_t j = mine.push_back();
-          rows::pack(g, i, row.data());
-          rows::unpack(mine, j, row.data());
-        }
-        if (!state) state = std::move(r), state_at = at;
-      }
-      if (!state) state = open(rank_ % n), state_at = at;
+      // the same in every piece) from the first of them
+      state = detail::read_pieces(comm_, dir, pieces, "mpi.particles", "particle", mine, at, [](io::checkpoint_reader&) {});
       // the solver's section checked on a copy of the scene holding the section's store (its
       // wall particles are counted against the store's), before any rank changes its solver
-      at = state_at;
       state->soa("sph.particles", state_store);
       solver_type probe(s_);
       probe.particles() = state_store;
@@ -328,7 +268,6 @@ class SphDecomposition {
 
  private:
   static constexpr const char* manifest_magic = "awj SPH checkpoint manifest 1";
-  /// "awj: rank r: <file>: <what went wrong>" (the file once, also when the error names it).
 
   static vec3 to3(const point& x) {
     if constexpr (Dim == 3) return x;
@@ -383,33 +322,7 @@ class SphDecomposition {
   /// unpack(i, in) for this rank's ghosts (point to point along the lists of the layer build).
   template <class Pack, class Unpack>
   void refresh(int per, Pack&& pack, Unpack&& unpack, int tag) {
-    sbuf_.resize(static_cast<std::size_t>(size_));
-    rbuf_.resize(static_cast<std::size_t>(size_));
-    reqs_.clear();
-    const std::size_t w = static_cast<std::size_t>(per);
-    for (int p = 0; p < size_; ++p) {
-      const auto& ri = recv_idx_[static_cast<std::size_t>(p)];
-      if (ri.empty()) continue;
-      auto& b = rbuf_[static_cast<std::size_t>(p)];
-      b.resize(w * ri.size());
-      reqs_.emplace_back();
-      detail::check(MPI_Irecv(b.data(), static_cast<int>(b.size()), MPI_DOUBLE, p, tag, comm_, &reqs_.back()), "MPI_Irecv");
-    }
-    for (int q = 0; q < size_; ++q) {
-      const auto& si = send_idx_[static_cast<std::size_t>(q)];
-      if (si.empty()) continue;
-      auto& b = sbuf_[static_cast<std::size_t>(q)];
-      b.resize(w * si.size());
-      for (std::size_t k = 0; k < si.size(); ++k) pack(static_cast<std::size_t>(si[k]), b.data() + w * k);
-      reqs_.emplace_back();
-      detail::check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_DOUBLE, q, tag, comm_, &reqs_.back()), "MPI_Isend");
-    }
-    detail::check(MPI_Waitall(static_cast<int>(reqs_.size()), reqs_.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
-    for (int p = 0; p < size_; ++p) {
-      const auto& ri = recv_idx_[static_cast<std::size_t>(p)];
-      const auto& b = rbuf_[static_cast<std::size_t>(p)];
-      for (std::size_t k = 0; k < ri.size(); ++k) unpack(static_cast<std::size_t>(ri[k]), b.data() + w * k);
-    }
+    refresh_(comm_, send_idx_, recv_idx_, per, pack, unpack, tag);
   }
 
   /// The solver reordered its store (cell order): the per-particle arrays and the send and
@@ -468,11 +381,7 @@ class SphDecomposition {
         w.push_back(weight[i]);
         gid.push_back(static_cast<std::uint64_t>(ids[i]));
       }
-    double local = 0, sum = 0, mx = 0;
-    for (real v : w) local += v;
-    detail::check(MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
-    detail::check(MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
-    imbalance_ = sum > 0 ? mx / (sum / size_) : 1.0;
+    imbalance_ = detail::measured_imbalance(comm_, w);
     if (force_partition || imbalance_ > opt_.rebalance_threshold) {
       (void)rcb_.partition(pts, w, gid);
       ++partitions_;
@@ -499,7 +408,7 @@ class SphDecomposition {
       const std::vector<unsigned char> got = detail::exchange_bytes(comm_, send, counts, displs);
       receive(got, counts, displs, own, nullptr);
     }
-    sort_by_id(own);
+    detail::sort_by_id(own);
     const std::size_t no = own.size();
     // ghosts: every owned particle to the ranks whose box is within W of it
     const real W = ghost_width_m();
@@ -562,13 +471,6 @@ class SphDecomposition {
       }
     }
   }
-  static void sort_by_id(store_type& P) {
-    const auto ids = P.template span<awj::field::id>();
-    std::vector<index_t> order(ids.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<index_t>(i);
-    std::sort(order.begin(), order.end(), [&](index_t a, index_t b) { return ids[static_cast<std::size_t>(a)] < ids[static_cast<std::size_t>(b)]; });
-    P.permute(std::span<const index_t>(order));
-  }
 
   MPI_Comm comm_;
   solver_type& s_;
@@ -581,8 +483,7 @@ class SphDecomposition {
   std::int64_t permutations_seen_ = 0;
   bool wall_ghosts_ = false;
   std::vector<std::vector<index_t>> send_idx_, recv_idx_;
-  std::vector<std::vector<double>> sbuf_, rbuf_;
-  std::vector<MPI_Request> reqs_;
+  detail::ghost_refresh refresh_;
   std::vector<int> box_ranks_;
   long long migrations_ = 0, layers_ = 0, partitions_ = 0;
   real imbalance_ = 1;
