@@ -19,14 +19,14 @@ int main(int argc, char** argv) try {
   //    so that the stream meets it at 30 degrees (Finnie removes nothing at 90 degrees).
   using Law = dem::HertzMindlin;
   const dem::elastic_material garnet{250e9, 0.27}, carbide{550e9, 0.31};
-  dem::solver_options opt;
-  opt.max_impact_speed_m_s = speed;
+  const dem::solver_options opt{.max_impact_speed_m_s = speed};  // designated: the rest at their defaults
   dem::Solver<Law> grains(Law(garnet, garnet, 0.5, 0.3), Law(garnet, carbide, 0.5, 0.3), dem::NoRolling{}, opt);
   grains.add_wall(dem::PlaneWall(vec3(0, 0, 2e-3), vec3(-0.8660254037844386, 0, -0.5)));  // point, normal toward the grains
 
   // 2. A source of grains (mesh 80) and the water that drags them (one-way, prescribed stream).
-  dem::injector_options in{vec3::Zero(), vec3(0, 0, 1), 0.5e-3, units::kg_per_min(feed),
-                           dem::size_distribution::uniform(150e-6, 212e-6), 4100, 10.0};
+  const dem::injector_options in{.centre_m = vec3::Zero(), .direction = vec3(0, 0, 1), .inlet_radius_m = 0.5e-3,
+                                 .mass_flow_kg_s = units::kg_per_min(feed), .sizes = dem::size_distribution::uniform(150e-6, 212e-6),
+                                 .density_kg_m3 = 4100, .speed_m_s = 10.0};
   coupling::UniformFlow water{vec3(0, 0, speed)};
 
   // 3. Compose: no SPH, DEM, no FEM, plus the couplings, in the order they act each step.

@@ -167,6 +167,29 @@ foreach(_src ${_awj_cf})
                        LABELS compile_fail)
 endforeach()
 
+# ---- compile tests: the sources of compile/ must compile ----
+# The public option structs written with C++20 designated initializers in declaration order
+# (compile/designated_initializers.cpp), with the compiler's check of the members such an
+# initializer leaves out as an error: GCC warns (-Wextra, as the project builds) for a member that
+# has no default member initializer. Syntax only, as the compile-fail tests.
+add_test(NAME "compile: the public option structs take designated initializers in declaration order"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Werror=missing-field-initializers ${_awj_cf_includes}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/compile/designated_initializers.cpp)
+set_tests_properties("compile: the public option structs take designated initializers in declaration order" PROPERTIES LABELS compile)
+if(TARGET awj_zoltan)
+  set(_awj_cp_mpi "")
+  foreach(_d ${MPI_CXX_INCLUDE_DIRS} ${AWJ_ZOLTAN_INCLUDE_DIR})
+    if(NOT _d IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+      list(APPEND _awj_cp_mpi -isystem ${_d})
+    endif()
+  endforeach()
+  add_test(NAME "compile: the MPI decompositions' option structs take designated initializers in declaration order"
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Werror=missing-field-initializers ${_awj_cf_includes} ${_awj_cp_mpi}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/compile/designated_initializers_mpi.cpp)
+  set_tests_properties("compile: the MPI decompositions' option structs take designated initializers in declaration order"
+                       PROPERTIES LABELS "compile;mpi")
+endif()
+
 # ---- link test: every public header, from two translation units ----
 # Off in the sanitizer build (AWJ_BUILD_LINK_TEST=OFF): it checks only that the headers link, which the
 # Release suite already shows, and costs two all-header translation units.

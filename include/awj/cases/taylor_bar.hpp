@@ -32,9 +32,9 @@ struct taylor_bar_case {
   bool progress = false;           ///< a progress line on stderr (simulated time, rate, ETA to max_time_s)
   // checkpoint / restart (docs/reliability.md): the solver state goes to
   // <checkpoint_dir>/checkpoint-<step>.ckpt (whole, newest two kept); the loop keeps no other state
-  std::filesystem::path checkpoint_dir;  ///< folder of the checkpoints (empty: none, and no stop)
+  std::filesystem::path checkpoint_dir{};///< folder of the checkpoints (empty: none, and no stop)
   std::int64_t checkpoint_every = 0;     ///< steps between checkpoints (0: only the final one of a stop)
-  std::filesystem::path restart;         ///< continue from this checkpoint (built from the same case)
+  std::filesystem::path restart{};       ///< continue from this checkpoint (built from the same case)
   std::int64_t stop_after_steps = 0;     ///< stop after this step with a final checkpoint (0: run to the end)
 };
 

@@ -74,7 +74,7 @@ struct whole_stage_case {
   bool quick = false, quiet = false, plots = true;
   std::string out = "out/whole_stage";
   long long checkpoint_every = 0, stop_after_steps = 0;
-  std::string restart;
+  std::string restart{};
 };
 
 namespace whole_stage_detail {

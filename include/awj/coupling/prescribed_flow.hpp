@@ -99,7 +99,7 @@ struct nozzle_jet_options {
   tube_water_model tube_water = tube_water_model::spray;
   real water_mass_flow_kg_s = 0;  ///< spray: the water's mass flow (0: the orifice area at the jet speed)
   /// water speed along the tube: (z_m, speed_m_s) pairs, increasing z; empty: jet_speed_m_s
-  std::vector<std::pair<real, real>> tube_speed_profile;
+  std::vector<std::pair<real, real>> tube_speed_profile{};
 
   void validate() const {
     require_finite("z_orifice_exit_m", z_orifice_exit_m);

@@ -76,7 +76,7 @@ struct spray_edge_options {
   /// the wall as a surface of revolution: (radius, z) pairs with increasing z (empty: no wall);
   /// a parcel beyond the interpolated radius at its height is on the wall (held at the end values
   /// outside the table's z range)
-  std::vector<std::array<real, 2>> wall_profile;
+  std::vector<std::array<real, 2>> wall_profile{};
   std::uint64_t seed = 0x5eed5eedULL;
 
   void validate() const {

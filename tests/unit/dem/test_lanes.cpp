@@ -178,9 +178,7 @@ TEST_CASE("dem: a law written in the user's own file runs the vector contact loo
   // m/s after 100 steps, where a wrong force would give ~1e-4 m/s).
   auto run = [](bool simd, bool* vector_loop) {
     const real d = 1e-3, a = 1.05 * d;
-    dem::solver_options o;
-    o.box = {vec3::Zero(), vec3::Constant(10 * a), {true, true, true}};
-    o.use_simd = simd;
+    const dem::solver_options o{.box = {vec3::Zero(), vec3::Constant(10 * a), {true, true, true}}, .use_simd = simd};
     dem::Solver<user_spring_law> s(user_spring_law{}, user_spring_law{}, dem::NoRolling{}, o);
     std::mt19937_64 rng(11);
     std::normal_distribution<real> g(0, 0.2);
