@@ -106,6 +106,12 @@ if(AWJ_BUILD_TESTS)
     awj_restart_smoke("example: taylor_bar stopped and restarted from its checkpoint writes the same summary"
                       taylor_bar taylor_restart 250 EVERY 100 FILES summary.json ARGS "--quiet --n-r 3 --n-o 2 --nz 20")
   endif()
+  # dam_break in 2D at a/dx = 10 to T = 1 (681 steps), stopped at step 400, after the third frame
+  if(TARGET dam_break)
+    awj_restart_smoke("example: dam_break stopped and restarted from its checkpoint writes the same front and frames"
+                      dam_break dam_break_restart 400 EVERY 150 FILES front.csv,frames.pvd,frames/frame_0003.vtu,frames/frame_0004.vtu
+                      ARGS "--dim 2 --per-a 10 --T-end 1 --frame-dT 0.25")
+  endif()
   if(TARGET grain_impact)
     awj_restart_smoke("example: grain_impact stopped and restarted from its checkpoint writes the same outputs"
                       grain_impact grain_impact_restart 900 EVERY 300 FILES impacts.csv,crater_600_0.vtp,crater_600_30.vtp

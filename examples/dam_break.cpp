@@ -4,8 +4,9 @@
 //   dam_break --out out/dam_break            3D (a channel slice, periodic across its width)
 //   dam_break --dim 2 --out out/dam_break_2d 2D
 //   dam_break --checkpoint-every 500 ...      checkpoints DIR/checkpoint-<step>.ckpt (newest two kept)
-//   dam_break --restart DIR/checkpoint-...    continue a run (same options); SIGINT/SIGTERM write a
-//                                             final checkpoint and the outputs so far
+//   dam_break --restart DIR/checkpoint-...    continue a run (same options); SIGINT/SIGTERM or
+//                                             --stop-after-steps N write a final checkpoint and the
+//                                             outputs so far
 //
 // Output: DIR/front.csv (t_s, front_m, T, Z with T = t sqrt(2 g / a), Z = front / a) and
 // DIR/frames/frame_NNNN.vtu with DIR/frames.pvd, and DIR/front.png (scripts/plot_dam_break.py). The sound speed is 20 sqrt(2 g a) (Mach ~ 0.1:
@@ -33,7 +34,9 @@
 using namespace awj;
 
 template <int Dim>
-int run(const std::filesystem::path& out, int per_a, double T_end, double frame_dT, long long ckpt_every, const std::string& restart) {
+int run(const std::filesystem::path& out, int per_a, double T_end, double frame_dT, const io::restart_options& ro) {
+  const long long ckpt_every = ro.checkpoint_every;
+  const std::string& restart = ro.restart;
   cases::dam_break_run<Dim> scene(per_a);
   auto& sim = scene.solver();
   const real a = scene.a_m, dx = scene.options().dx_m;
@@ -100,14 +103,14 @@ int run(const std::filesystem::path& out, int per_a, double T_end, double frame_
     }
     const real dt = sim.step();
     bar.update(sim.time_s(), sim.steps(), dt, std::to_string(sim.size()) + " particles");
-    const bool stop = io::interrupt_requested() != 0;
+    const bool stop = io::interrupt_requested() != 0 || (ro.stop_after_steps > 0 && sim.steps() >= ro.stop_after_steps);
     if ((ckpt_every > 0 && sim.steps() % ckpt_every == 0) || stop) {
       const auto file = rotation.write(checkpoint(), sim.steps());
       if (stop) {
         front.save(out / "front.csv");
         pvd.save(out / "frames.pvd");
         std::printf("dam_break: stopped at step %lld; continue with --restart %s\n", static_cast<long long>(sim.steps()), file.string().c_str());
-        return 130;
+        return io::interrupt_requested() != 0 ? 130 : 0;  // a signal, or --stop-after-steps
       }
     }
   }
@@ -130,10 +133,9 @@ int main(int argc, char** argv) {
     const int per_a = static_cast<int>(args.integer("--per-a", dim == 2 ? 20 : 12, "particles across the column width a (default 20 in 2D, 12 in 3D)", 8, 200));
     const double T_end = args.number("--T-end", 3.5, "end time T = t sqrt(2 g / a)", 0.01, 20);
     const double frame_dT = args.number("--frame-dT", 0.25, "interval between VTK frames in T", 0.01, 20);
-    const long long every = args.integer("--checkpoint-every", 0, "steps between checkpoints DIR/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
-    const auto restart = args.text("--restart", "", "checkpoint file to continue from (same options)");
+    const io::restart_options ro = io::restart_cli(args);  // --checkpoint-every, --restart, --stop-after-steps
     if (args.finish()) return 0;
-    return dim == 2 ? run<2>(out, per_a, T_end, frame_dT, every, restart) : run<3>(out, per_a, T_end, frame_dT, every, restart);
+    return dim == 2 ? run<2>(out, per_a, T_end, frame_dT, ro) : run<3>(out, per_a, T_end, frame_dT, ro);
   } catch (const awj::error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

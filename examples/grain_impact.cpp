@@ -41,9 +41,9 @@ int main(int argc, char** argv) try {
   const real hg_limit = args.number("--hourglass-limit", 0.1, "hourglass / internal energy that stops a case", 0.01, 10.0);
   const real penalty = args.number("--penalty-scale", 1.0, "contact penalty factor (k = factor K sqrt(A_node))", 0.01, 100.0);
   const std::string out = args.text("--out", "out/grain_impact", "output folder");
-  const long long ckpt_every = args.integer("--checkpoint-every", 0, "steps (over all cases) between checkpoints <out>/checkpoint-<step>.ckpt (0: only on SIGINT/SIGTERM)", 0, 1LL << 40);
-  const std::string restart = args.text("--restart", "", "checkpoint file to continue from (same options)");
-  const long long stop_after = args.integer("--stop-after-steps", 0, "stop after this step (over all cases) with a final checkpoint (0: run to the end)", 0, 1LL << 40);
+  const io::restart_options ro = io::restart_cli(args);  // --checkpoint-every, --restart, --stop-after-steps (steps over all cases)
+  const long long ckpt_every = ro.checkpoint_every, stop_after = ro.stop_after_steps;
+  const std::string restart = ro.restart;
   const bool plots = !args.flag("--no-plots", "do not run scripts/plot_grain_impact.py");
   if (args.finish()) return 0;
   const auto speeds = io::parse_number_list(speeds_s, "--speeds");
