@@ -34,6 +34,7 @@ struct nozzle_run {
 // window fields are ignored by the other rungs)
 struct window {
   double dx_um = 55, spinup_us = 400, two_way_us = 50, tail_us = 300, feed_speed_m_s = 30;
+  int dem_substeps = 4;  // the DEM's sub-steps per window step at most: the driver's rows are measured with 4
 };
 
 nozzle_run run(const std::string& fidelity, int segments, double end_us, const std::string& dir, const window& w = {}) {
@@ -47,6 +48,7 @@ nozzle_run run(const std::string& fidelity, int segments, double end_us, const s
   c.dx_um = w.dx_um;
   c.spinup_us = w.spinup_us;
   c.two_way_us = w.two_way_us;
+  c.two_way_dem_substeps = w.dem_substeps;
   c.tail_us = w.tail_us;
   c.frames = 0;
   c.quiet = true;

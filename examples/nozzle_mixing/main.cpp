@@ -11,7 +11,7 @@
 //   one-way : DEM grains injected through the side inlet into a prescribed water jet (drag,
 //             walls of the nozzle mesh, Finnie wear of every wall impact)
 //   two-way : SPH water + DEM grains coupled both ways in a window (chamber to 3 mm into the
-//             tube, 300 us) between a one-way spin-up and a one-way tail
+//             tube, 1200 us) between a one-way spin-up and a one-way tail
 // The DEM rungs' grains break on their wall impacts (--breakage, dem::BreakageModel with assumed
 // garnet constants); summary.json gives the feed's and the exits' sizes and the broken share.
 // Outputs in --out: summary.json, axial_profile.csv, trajectories.csv, grains_*.vtu + grains.pvd,
@@ -92,10 +92,11 @@ int main(int argc, char** argv) try {
   // 700 us: from about 700 us on, grains reach the jet at a steady rate (10-14 per 100 us in the
   // one-way spin-up, docs/validation/two-way-window.md), so the window opens on a steady grain stream
   c.spinup_us = args.number("--spinup-us", 700.0, "two-way: one-way spin-up before the SPH window (the grain stream reaches the jet)", 0.0, 1e5);
-  // 300 us: a window whose grains wetted by the SPH jet's core or mist and carried into the tube
-  // inside it give the two-way exit statistics (two_way.sph_first_exits), inside the 15-minute
-  // budget on two cores (docs/validation/two-way-window.md)
-  c.two_way_us = args.number("--two-way-us", 300.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
+  // 1200 us: a window whose grains wetted by the SPH jet's core or mist and carried into the tube
+  // inside it give the two-way exit statistics (two_way.sph_first_exits: 153 injected grains and
+  // 327 of their fragments), inside the 15-minute budget on two cores (781 s;
+  // docs/validation/two-way-window.md)
+  c.two_way_us = args.number("--two-way-us", 1200.0, "two-way: duration of the SPH-DEM window", 1.0, 1e5);
   c.tail_us = args.number("--tail-us", 800.0, "two-way: one-way tail after the window (grains run down the tube)", 0.0, 1e5);
   c.two_way_coupling = args.text("--two-way-coupling", "penalty", "two-way: SPH-DEM exchange (drag: grains below the spacing; penalty: resolved grains)",
                                  {"drag", "penalty"});
@@ -108,7 +109,9 @@ int main(int argc, char** argv) try {
                               "two-way: the window's jet as an SPH core and a mist of droplet parcels carrying the one-way Gaussian spray's water outside the orifice radius, which push grains by droplet impaction both ways (coupling::SprayEdge); off: the whole jet SPH water",
                               {"on", "off"}) == "on";
   c.mist_parcels_per_us = args.number("--mist-parcels-per-us", 1000.0, "two-way, --two-way-mist on: droplet parcels emitted per us (their mass: the mist's mass flow over the rate)", 1.0, 1e6);
-  c.two_way_dem_substeps = static_cast<int>(args.integer("--two-way-dem-substeps", 4,
+  // 32: the window's step is then the SPH's own (6.3 ns at 55 um) and not 4 steps of the smallest
+  // breakage fragment's DEM bound (3.1 ns): half the window steps (docs/coupling.md)
+  c.two_way_dem_substeps = static_cast<int>(args.integer("--two-way-dem-substeps", 32,
                                                           "two-way: the DEM's sub-steps per window step at most (the window's step is the smallest of the SPH's, the couplings' and this many DEM steps)", 1, 1000));
   c.quick = args.flag("--quick", "small, fast run (CI smoke test): coarse mesh, grains injected at 30 m/s (at the junction unless --inject-at says otherwise), 400 us, breakage fragments below 100 um to the fines");
   c.quiet = args.flag("--quiet", "no progress line on stderr");

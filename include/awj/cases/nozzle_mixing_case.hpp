@@ -62,14 +62,14 @@ struct nozzle_mixing_case {
   bool plots = true;  ///< axial_profile.png beside axial_profile.csv (scripts/plot_nozzle_mixing.py)
   std::string out = "out/nozzle_mixing";
   // two-way rung (two_way.hpp)
-  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 300, tail_us = 800;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 1200, tail_us = 800;
   std::string two_way_coupling = "penalty";
   std::string two_way_walls = "cone-tube";
   double wall_radius_mm = 1.0;            ///< SPH domain radius (0: the chamber's)
   double sph_skin = 0.3, inflow_mm = 5.0;  ///< Verlet skin of the SPH lists; SPH inflow plane (mm from the orifice entrance)
   bool two_way_mist = true;                ///< the window's jet: an SPH core and a mist of droplet parcels (coupling::SprayEdge); false: all SPH
   double mist_parcels_per_us = 1000;       ///< the mist's parcels emitted per us
-  int two_way_dem_substeps = 4;            ///< the DEM's sub-steps per window step at most (awj::subcycled)
+  int two_way_dem_substeps = 32;           ///< the DEM's sub-steps per window step at most (awj::subcycled)
   // checkpoint / restart (docs/reliability.md): checkpoints go to <out>/checkpoint-<step>.ckpt
   long long checkpoint_every = 0, stop_after_steps = 0;
   std::string restart;

@@ -142,11 +142,11 @@ double smallest_grain_dt(const dem::injector_options& io, double jet_speed_m_s, 
 }
 
 struct two_way_options {
-  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 300, tail_us = 800;
+  double dx_um = 55, window_mm = 3, spinup_us = 700, two_way_us = 1200, tail_us = 800;
   std::string coupling = "penalty";
   std::string walls = "cone-tube";
   double wall_radius_mm = 1.0;  ///< radius of the SPH domain (walls on the cone inside it, outflow beyond); 0: the chamber's  ///< SPH walls: "cone-tube", "tube" (walls on the window's tube only), "none"
-  int substeps = 4;  ///< the DEM's sub-steps per SPH step at most (awj::subcycled)
+  int substeps = 32;  ///< the DEM's sub-steps per SPH step at most (awj::subcycled)
   double inflow_mm = 5.0;  ///< axial position of the SPH inflow plane (from the orifice entrance); at most the roof's: the roof
   double skin = 0.3;  ///< Verlet skin of the SPH lists, fraction of the support (sph::solver_options::neighbour_skin)
   bool mist = true;   ///< the jet's spray edge as droplet parcels (coupling::SprayEdge) around a thinner SPH core
