@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -23,8 +24,23 @@ static std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+namespace {
+// The test program's own scratch folder, removed with everything in it when the program ends.
+struct scratch_root {
+  fs::path path = fs::temp_directory_path() / ("awj_test_io_" + std::to_string(::getpid()));
+  ~scratch_root() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+const fs::path& scratch_root_path() {
+  static const scratch_root root;
+  return root.path;
+}
+}  // namespace
+
 static fs::path scratch(const char* name) {
-  const fs::path d = fs::temp_directory_path() / ("awj_test_io_" + std::to_string(::getpid())) / name;
+  const fs::path d = scratch_root_path() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
