@@ -5,30 +5,18 @@
 // Counter element_updates_per_second = elements x steps / wall time.
 #include <benchmark/benchmark.h>
 
+#include <awj/cases/c45.hpp>
 #include <awj/fem.hpp>
 
 namespace {
 using namespace awj;
 using namespace awj::fem;
 
-JohnsonCook1983::parameters c45() {
-  JohnsonCook1983::parameters p;  // C45 of docs/reference-data.md (Jaspers & Dautzenberg 2002)
-  p.E_Pa = 210e9;
-  p.poisson = 0.30;
-  p.A_Pa = 553.1e6;
-  p.B_Pa = 600.8e6;
-  p.n = 0.234;
-  p.C = 0.0134;
-  p.m = 1.0;
-  p.melt_K = 1733;
-  p.specific_heat_J_kgK = 486;
-  return p;
-}
-
 void BM_fem_step_plate_JC(benchmark::State& state) {
   const index_t n = state.range(0), nzl = state.range(1);
   auto mesh = box_mesh(vec3(-5e-3, -5e-3, -2e-3), vec3(10e-3, 10e-3, 2e-3), {n, n, nzl});
-  Solver<JohnsonCook1983, eos::MieGruneisen> s(std::move(mesh), JohnsonCook1983(c45()), eos::MieGruneisen(7850, 4569, 1.49, 2.17));
+  // C45 of docs/reference-data.md (Jaspers & Dautzenberg 2002), as the cases use it
+  Solver<JohnsonCook1983, eos::MieGruneisen> s(std::move(mesh), JohnsonCook1983(cases::c45_johnson_cook()), eos::MieGruneisen(7850, 4569, 1.49, 2.17));
   s.fix(s.nodes_where([](const vec3& p) { return p.z() < -2e-3 + 1e-9; }), dof_all);
   auto patch = s.nodes_where([](const vec3& p) { return p.z() > -1e-9 && p.head<2>().norm() < 1e-3; });
   s.prescribe_velocity(patch, dof_z, vec3(0, 0, -50.0));

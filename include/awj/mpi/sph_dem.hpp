@@ -234,6 +234,22 @@ inline std::string rank_failure(int rank, const std::exception& e) {
   if (w.rfind("awj: ", 0) == 0) w.erase(0, 5);
   return "awj: rank " + std::to_string(rank) + ": " + w;
 }
+
+/// The water-grain exchange of one step after water_exchange::gather: the gathered water indexed,
+/// the coupling evaluated on it against the owned grains (a failure on any rank raised on every
+/// rank), the water's reactions returned to the particles' owners. Collective.
+template <class Exchange, class Coupling, class SphD, class DemD>
+void evaluate_and_return(MPI_Comm comm, int rank, Exchange& x, Coupling& c, SphD& sph, DemD& dem) {
+  std::string failure;
+  try {
+    x.index();
+    c.evaluate(x.near, dem.solver(), dem.owned().data());
+  } catch (const std::exception& e) {
+    failure = rank_failure(rank, e);
+  }
+  raise_everywhere(comm, failure);
+  x.return_reactions(comm, sph);
+}
 }  // namespace detail
 
 template <class Drag, class SphD, class DemD>
@@ -261,15 +277,7 @@ class SphDemDragDecomposition {
   real step(real dt_s) {
     const real support = sph_.solver().support_radius_m();
     x_.gather(comm_, sph_, detail::owned_grain_boxes(comm_, dem_, [&](std::size_t) { return support; }));
-    std::string failure;
-    try {
-      x_.index();
-      c_.evaluate(x_.near, dem_.solver(), dem_.owned().data());
-    } catch (const std::exception& e) {
-      failure = detail::rank_failure(rank_, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    x_.return_reactions(comm_, sph_);
+    detail::evaluate_and_return(comm_, rank_, x_, c_, sph_, dem_);
     sph_.step(dt_s);
     dem_.step(dt_s);
     time_ += dt_s;

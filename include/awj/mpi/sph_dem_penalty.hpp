@@ -86,15 +86,7 @@ class SphDemPenaltyDecomposition {
     const real s = c_.contact_radius_m(sph_.solver());
     const auto r = std::as_const(dem_.solver().grains()).template span<awj::field::radius>();
     x_.gather(comm_, sph_, detail::owned_grain_boxes(comm_, dem_, [&](std::size_t i) { return r[i] + s; }));
-    std::string failure;
-    try {
-      x_.index();
-      c_.evaluate(x_.near, dem_.solver(), dem_.owned().data());
-    } catch (const std::exception& e) {
-      failure = detail::rank_failure(rank_, e);
-    }
-    detail::raise_everywhere(comm_, failure);
-    x_.return_reactions(comm_, sph_);
+    detail::evaluate_and_return(comm_, rank_, x_, c_, sph_, dem_);
     sph_.step(dt_s);
     dem_.step(dt_s);
     time_ += dt_s;
