@@ -3,7 +3,7 @@ file(GLOB _awj_ex CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(_src ${_awj_ex})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
-  target_link_libraries(${_name} PRIVATE awj_project_options awj_cli_compiled)
+  target_link_libraries(${_name} PRIVATE awj_project_options awj_cli_compiled $<TARGET_NAME_IF_EXISTS:awj_instances>)
   file(STRINGS ${_src} _umbrella REGEX "^#include <awj/awj.hpp>" LIMIT_COUNT 1)
   if(_umbrella)
     awj_umbrella_pch(${_name})
@@ -19,7 +19,7 @@ foreach(_dir ${_awj_exdirs})
     get_filename_component(_name ${_dir} NAME)
     file(GLOB _srcs CONFIGURE_DEPENDS ${_dir}/*.cpp)
     add_executable(${_name} ${_srcs})
-    target_link_libraries(${_name} PRIVATE awj_project_options awj_cli_compiled)
+    target_link_libraries(${_name} PRIVATE awj_project_options awj_cli_compiled $<TARGET_NAME_IF_EXISTS:awj_instances>)
     awj_umbrella_pch(${_name})
   endif()
 endforeach()
@@ -143,7 +143,7 @@ if(AWJ_BUILD_TESTS)
                          PROPERTIES LABELS "example;validation" TIMEOUT 900 COST 60)
     set_tests_properties("example: whole_stage --quick writes every summary field and closes its mass and momentum balances"
                          "example: whole_stage: the replayed grains push the block with between 1 and 2 times their momentum flux"
-                         PROPERTIES LABELS "example;validation" TIMEOUT 600)
+                         PROPERTIES LABELS "example;validation" TIMEOUT 600 COST 40)
     awj_restart_smoke("example: whole_stage --quick stopped and restarted from its checkpoint writes the same outputs"
                       whole_stage whole_stage_restart 3000 EVERY 1000
                       FILES summary.json,force.csv,grains.pvd,block.pvd,grains_0002.vtu,block_0002.vtu ARGS "${_ws_quick}")
@@ -188,6 +188,9 @@ if(AWJ_BUILD_TESTS)
   if(TARGET kerf_sweep)
     awj_headlines("example: kerf_sweep predicted depths and widths within the study's errors and its trends over the predicted points"
                   kerf_sweep kerf_sweep "--no-plot")
+    # the suite's longest test (about 40 s): started first (COST, tests/CMakeLists.txt)
+    set_tests_properties("example: kerf_sweep predicted depths and widths within the study's errors and its trends over the predicted points"
+                         PROPERTIES COST 80)
     # the sweep spread over 2 and 3 ranks (oversubscribed on a 2-core machine: one OpenMP thread
     # per rank) writes the serial run's tables byte for byte; on the 40 um grid to keep it short
     if(TARGET awj_mpi AND MPIEXEC_EXECUTABLE)

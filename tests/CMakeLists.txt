@@ -127,7 +127,7 @@ foreach(_dir ${_awj_areas})
   else()
     add_executable(test_${_area} ${_srcs})
   endif()
-  target_link_libraries(test_${_area} PRIVATE awj_doctest_main awj_project_options doctest::doctest)
+  target_link_libraries(test_${_area} PRIVATE awj_doctest_main awj_project_options doctest::doctest $<TARGET_NAME_IF_EXISTS:awj_instances>)
   # Optional extra dependencies of an area (e.g. nanoflann for the neighbour tests).
   if(EXISTS ${_dir}/deps.cmake)
     include(${_dir}/deps.cmake)
@@ -175,7 +175,9 @@ endforeach()
 add_test(NAME "compile: the public option structs take designated initializers in declaration order"
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Werror=missing-field-initializers ${_awj_cf_includes}
                  ${CMAKE_CURRENT_SOURCE_DIR}/compile/designated_initializers.cpp)
-set_tests_properties("compile: the public option structs take designated initializers in declaration order" PROPERTIES LABELS compile)
+# COST (here and on the long example and package tests): CTest starts the costliest tests first
+# when it runs two at a time, so that the longest (this one about 20 s) do not end the run alone
+set_tests_properties("compile: the public option structs take designated initializers in declaration order" PROPERTIES LABELS compile COST 40)
 if(TARGET awj_zoltan)
   set(_awj_cp_mpi "")
   foreach(_d ${MPI_CXX_INCLUDE_DIRS} ${AWJ_ZOLTAN_INCLUDE_DIR})
@@ -242,7 +244,7 @@ endif()
 # oversubscribed on a 2-core machine, one OpenMP thread per rank.
 function(awj_mpi_test exe src what)
   add_executable(${exe} ${src})
-  target_link_libraries(${exe} PRIVATE awj_project_options ${ARGN})
+  target_link_libraries(${exe} PRIVATE awj_project_options $<TARGET_NAME_IF_EXISTS:awj_instances> ${ARGN})
   foreach(_n 1 2 3)
     set(_t "mpi: ${what} - ranks ${_n}")
     add_test(NAME "${_t}" COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_n} --oversubscribe ${MPIEXEC_PREFLAGS}
@@ -339,7 +341,7 @@ add_test(NAME "package: add_subdirectory consumer"
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_subdir -DMODE=subdir
                  -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties("package: find_package against the installed tree" "package: add_subdirectory consumer"
-                     PROPERTIES LABELS package TIMEOUT 600)
+                     PROPERTIES LABELS package TIMEOUT 600 COST 35)
 
 # ---- the validation page's tests carry the label `validation` ----
 add_test(NAME "docs: every test the validation pages name carries the label validation"

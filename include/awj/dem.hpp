@@ -13,3 +13,8 @@
 #include "dem/solver.hpp"
 #include "dem/wall_impact.hpp"
 #include "dem/walls.hpp"
+
+// The configurations a build compiles once (awj/instances/mode.hpp; nothing without the macro).
+#ifdef AWJ_EXTERN_INSTANCES
+#include "instances/dem.hpp"
+#endif

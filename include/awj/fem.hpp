@@ -7,3 +7,8 @@
 #include "fem/material.hpp"
 #include "fem/mesh.hpp"
 #include "fem/solver.hpp"
+
+// The configurations a build compiles once (awj/instances/mode.hpp; nothing without the macro).
+#ifdef AWJ_EXTERN_INSTANCES
+#include "instances/fem.hpp"
+#endif

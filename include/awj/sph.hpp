@@ -6,3 +6,8 @@
 #include "sph/diffusion.hpp"
 #include "sph/kernels.hpp"
 #include "sph/solver.hpp"
+
+// The configurations a build compiles once (awj/instances/mode.hpp; nothing without the macro).
+#ifdef AWJ_EXTERN_INSTANCES
+#include "instances/sph.hpp"
+#endif
