@@ -41,6 +41,17 @@ option(AWJ_BUILD_DOCS_TEST "Build the docs area (tests/unit/docs)" ON)
 # same name do not collide (a file that specialises doctest's templates is compiled apart). Test names, labels and executables are the same either way; a test
 # file's own includes still have to be complete when it is compiled alone (AWJ_UNITY_TESTS=OFF).
 option(AWJ_UNITY_TESTS "Compile each test area as one translation unit" ON)
+# The test programs' own code at -O1 in a Release build (AWJ_TEST_OPTIMIZATION): a test area's
+# cost is its compile, not its run. The solver configurations the areas share come compiled at
+# the build's -O3 from awj_instances, and the examples (whose CTest runs check the headline
+# results) stay at -O3 as a user builds them. Measured on the coupling area (user CPU, one job):
+# compile 29.4 s at -O1 against 55.5 s at -O3, its 43 tests 21 s against 12.7 s on one thread.
+# Empty: the build type's own flags.
+set(AWJ_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimisation flag of the test programs in a Release build (empty: the build type's)")
+set(_awj_test_opt "")
+if(AWJ_TEST_OPTIMIZATION)
+  set(_awj_test_opt $<$<CONFIG:Release>:${AWJ_TEST_OPTIMIZATION}>)
+endif()
 function(awj_unity_source name srcs out)
   set(_pre "")
   set(_body "")
@@ -128,6 +139,7 @@ foreach(_dir ${_awj_areas})
     add_executable(test_${_area} ${_srcs})
   endif()
   target_link_libraries(test_${_area} PRIVATE awj_doctest_main awj_project_options doctest::doctest $<TARGET_NAME_IF_EXISTS:awj_instances>)
+  target_compile_options(test_${_area} PRIVATE ${_awj_test_opt})
   # Optional extra dependencies of an area (e.g. nanoflann for the neighbour tests).
   if(EXISTS ${_dir}/deps.cmake)
     include(${_dir}/deps.cmake)
@@ -245,6 +257,7 @@ endif()
 function(awj_mpi_test exe src what)
   add_executable(${exe} ${src})
   target_link_libraries(${exe} PRIVATE awj_project_options $<TARGET_NAME_IF_EXISTS:awj_instances> ${ARGN})
+  target_compile_options(${exe} PRIVATE ${_awj_test_opt})
   foreach(_n 1 2 3)
     set(_t "mpi: ${what} - ranks ${_n}")
     add_test(NAME "${_t}" COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_n} --oversubscribe ${MPIEXEC_PREFLAGS}
