@@ -28,6 +28,10 @@ add_library(awj_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(awj_doctest_main PUBLIC awj_project_options doctest::doctest)
 
 option(AWJ_BUILD_SLOW_ONLY_TESTS "Compile the test files marked '// awj-test: slow-only'" ON)
+# A file marked "// awj-test: sanitizer-only" runs library code that the Release suite runs through
+# the examples' CTest tests (the reference study's scenes, awj/cases/); the sanitizer builds
+# compile no examples, so the sanitizer preset turns this on and runs those scenes directly.
+option(AWJ_BUILD_SANITIZER_SCENES "Compile the test files marked '// awj-test: sanitizer-only'" OFF)
 # The docs area (tests/unit/docs: every code block of docs/ compiled and run) checks that the docs
 # are true, which the Release suite shows; its code paths are the public API that the other areas
 # run under the sanitizers anyway. Off in the sanitizer preset: it is the second most costly file
@@ -101,6 +105,14 @@ foreach(_dir ${_awj_areas})
     continue()
   endif()
   file(GLOB _srcs CONFIGURE_DEPENDS ${_dir}/*.cpp)
+  if(NOT AWJ_BUILD_SANITIZER_SCENES)
+    foreach(_src ${_srcs})
+      file(STRINGS ${_src} _san_only REGEX "^// awj-test: sanitizer-only" LIMIT_COUNT 1)
+      if(_san_only)
+        list(REMOVE_ITEM _srcs ${_src})
+      endif()
+    endforeach()
+  endif()
   if(NOT AWJ_BUILD_SLOW_ONLY_TESTS)
     foreach(_src ${_srcs})
       file(STRINGS ${_src} _slow_only REGEX "^// awj-test: slow-only" LIMIT_COUNT 1)

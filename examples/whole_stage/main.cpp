@@ -56,18 +56,7 @@ int main(int argc, char** argv) try {
   c.out = args.text("--out", "out/whole_stage", "output folder");
   io::restart_cli(args, c);  // --checkpoint-every, --restart, --stop-after-steps
   if (args.finish()) return 0;
-  if (c.end_us == 0) c.end_us = c.quick ? 20 : (c.fidelity == "grains-and-water" ? 50 : 150);
-  if (c.quick) {
-    c.width_mm = std::min(c.width_mm, 3.0);
-    c.thickness_mm = std::min(c.thickness_mm, 1.0);
-    c.core_mm = std::min(c.core_mm, 2.0);
-    c.core_element_um = std::max(c.core_element_um, 100.0);
-    c.n_outer = std::min<long long>(c.n_outer, 2);
-    c.nz = std::min<long long>(c.nz, 4);
-    c.frames = std::min<long long>(c.frames, 2);
-    if (c.water_dx_um == 0) c.water_dx_um = 1e6 * cases::whole_stage_detail::water_dx_m(c, 3);
-  }
-  const auto summary = cases::run_whole_stage(c);
+  const auto summary = cases::run_whole_stage(cases::resolved(c));  // the defaults and --quick applied
   std::printf("%s\n", summary.c_str());
   return 0;
 } catch (const std::exception& e) {

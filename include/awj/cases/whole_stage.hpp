@@ -504,6 +504,24 @@ std::string run_scene(const whole_stage_case& c, prepared pr, W water) {
 
 /// Validates the case (before anything is written), runs it and writes the outputs; returns a
 /// one-line summary.
+/// The case with its defaults resolved: end_us 0 means 150 us replayed, 50 us grains-and-water
+/// (20 us with quick); quick is the small, fast run of the CI smoke tests (a 3 x 3 x 1 mm block of
+/// 100 um elements, two graded elements each side, four layers, the water at the jet's radius / 3).
+inline whole_stage_case resolved(whole_stage_case c) {
+  if (c.end_us == 0) c.end_us = c.quick ? 20 : (c.fidelity == "grains-and-water" ? 50 : 150);
+  if (c.quick) {
+    c.width_mm = std::min(c.width_mm, 3.0);
+    c.thickness_mm = std::min(c.thickness_mm, 1.0);
+    c.core_mm = std::min(c.core_mm, 2.0);
+    c.core_element_um = std::max(c.core_element_um, 100.0);
+    c.n_outer = std::min<long long>(c.n_outer, 2);
+    c.nz = std::min<long long>(c.nz, 4);
+    c.frames = std::min<long long>(c.frames, 2);
+    if (c.water_dx_um == 0) c.water_dx_um = 1e6 * whole_stage_detail::water_dx_m(c, 3);
+  }
+  return c;
+}
+
 inline std::string run_whole_stage(const whole_stage_case& c) {
   using namespace awj;
   using namespace whole_stage_detail;
