@@ -3,7 +3,8 @@
 //
 // A FlowField gives the fluid state at a point: `flow_sample sample(const vec3& x_m) const`.
 // PrescribedFlowDrag<Field, Drag> is a Simulation coupling: before each step it sets every grain's
-// external force to the drag law's force for the local slip (and adds nothing to any water: the
+// external force to the drag law's force for the local slip (or adds it, with
+// prescribed_drag_options::add_to_force; and adds nothing to any water: the
 // field is prescribed, so momentum is not exchanged; rung (iii) does that). By default the slip is
 // the centre's; with prescribed_drag_options::surface_drag the force is spread over the grain's
 // surface (surface_drag_N at an edge of the water, surface_drag_gradient_N elsewhere), so water
@@ -420,6 +421,10 @@ struct prescribed_drag_options {
   /// force. In the nozzle a coherent (top-hat) jet edge turns back every grain fed at 10 m/s and
   /// starves the focusing tube (docs/validation/nozzle-mixing.md).
   bool surface_drag = false;
+  /// true: the drag is added to the grains' external force (for a field that acts beside another
+  /// coupling which sets that force first, e.g. the air of coupling::EntrainedAir beside the SPH
+  /// window's exchange); false (the default): it sets the force.
+  bool add_to_force = false;
 };
 
 /// Simulation coupling: drag from a prescribed field on the DEM grains (one-way).
@@ -443,19 +448,21 @@ class PrescribedFlowDrag {
     // Few grains (hundreds) in a nozzle: a parallel region would cost more than the loop.
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (index_t i = 0; i < n; ++i) {
-      if (o_.surface_drag) {
-        if constexpr (BoundaryAwareFlowField<Field>) {
-          if (field_.straddles_boundary(x[i], rad[i])) {
-            f[i] = surface_drag_N(field_, drag_, x[i], v[i], rad[i]);
-            continue;
-          }
-        }
-        f[i] = surface_drag_gradient_N(field_, drag_, x[i], v[i], rad[i]);
-        continue;
-      }
-      const flow_sample s = field_.sample(x[i]);
-      f[i] = sample_drag_N(drag_, s, 2 * rad[i], s.velocity_m_s - v[i]);
+      const vec3 F = force_on_N(x[i], v[i], rad[i]);
+      f[i] = o_.add_to_force ? vec3(f[i] + F) : F;
     }
+  }
+  /// The drag on one grain (centre x, velocity v, radius): the law on the centre's sample, or
+  /// spread over the surface (prescribed_drag_options::surface_drag).
+  vec3 force_on_N(const vec3& x, const vec3& v, real radius_m) const noexcept {
+    if (o_.surface_drag) {
+      if constexpr (BoundaryAwareFlowField<Field>) {
+        if (field_.straddles_boundary(x, radius_m)) return surface_drag_N(field_, drag_, x, v, radius_m);
+      }
+      return surface_drag_gradient_N(field_, drag_, x, v, radius_m);
+    }
+    const flow_sample s = field_.sample(x);
+    return sample_drag_N(drag_, s, 2 * radius_m, s.velocity_m_s - v);
   }
   const Field& field() const noexcept { return field_; }
   const prescribed_drag_options& options() const noexcept { return o_; }
