@@ -254,6 +254,7 @@ inline std::string run_nozzle_mixing(const nozzle_mixing_case& given) {
     o.inflow_mm = c.inflow_mm;
     o.mist = c.two_way_mist;
     o.mist_parcels_per_us = c.mist_parcels_per_us;
+    o.air = c.two_way_air;
     line = with_contact_laws(c, [&](const auto& gg, const auto& gw) {
       if (c.two_way_coupling == "penalty") return run_two_way(c, o, gg, gw, coupling::SphDemPenalty{}, nz, j, ode, s, profile);
       return run_two_way(c, o, gg, gw, coupling::SphDemDrag<coupling::SchillerNaumann1933>{}, nz, j, ode, s, profile);

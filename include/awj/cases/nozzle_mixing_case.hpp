@@ -69,6 +69,10 @@ struct nozzle_mixing_case {
   double sph_skin = 0.3, inflow_mm = 5.0;  ///< Verlet skin of the SPH lists; SPH inflow plane (mm from the orifice entrance)
   bool two_way_mist = true;                ///< the window's jet: an SPH core and a mist of droplet parcels (coupling::SprayEdge); false: all SPH
   double mist_parcels_per_us = 1000;       ///< the mist's parcels emitted per us
+  /// the air the jet entrains in the window (coupling::EntrainedAir), its drag on the grains: "off",
+  /// "confined" (the air through the nozzle, the tube's capacity) or "free" (Ricou & Spalding's
+  /// free-jet law unconfined: an upper bound)
+  std::string two_way_air = "off";
   int two_way_dem_substeps = 32;           ///< the DEM's sub-steps per window step at most (awj::subcycled)
   // checkpoint / restart (docs/reliability.md): checkpoints go to <out>/checkpoint-<step>.ckpt
   long long checkpoint_every = 0, stop_after_steps = 0;

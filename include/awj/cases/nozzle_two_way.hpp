@@ -229,6 +229,13 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
   coupling::SprayEdge mist(mo);
   mist.set_max_grain_radius_m(0.5 * io.sizes.max_diameter_m);
   mist.prefill((z_w - z_in) / j.speed_m_s);
+  // the entrained air (--two-way-air): confined, the air through the nozzle at the tube's capacity
+  // (the bore around the water full of air at the jet speed); free, Ricou & Spalding's free-jet
+  // law with no tube (an upper bound); its drag adds to the exchange's force
+  coupling::entrained_air_options ao = coupling::entrained_air_options_for(nz, j.speed_m_s, m_w);
+  ao.confined = o.air != "free";
+  window_air air;
+  if (o.air != "off") air.drag.emplace(coupling::EntrainedAir(ao), coupling::SchillerNaumann1933{});
 
   // water sampling over the second half of the window: axial speed in 1 mm bins, and in the last
   // mm before the window's end
@@ -305,7 +312,7 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
   // current then (the symplectic step indexes the particles after its drift and in/outflow, and
   // nothing moves the water between steps), so the marker needs no extra rebuild
   simA.template coupling<Marker>().begin_stage(stage_window, 0, true);
-  Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange), std::move(mist),
+  Simulation simB(std::move(water), std::move(gB), none{}, std::move(simA.template coupling<0>()), std::move(exchange), std::move(mist), std::move(air),
                   std::move(simA.template coupling<Breakage>()), std::move(simA.template coupling<Marker>()), std::move(simA.template coupling<Tracker>()),
                   above_inflow_watch{z_in, r_jet + contact_reach, {}, 0}, tube_beyond_window{&field, z_w, {}});
   ws.water = &simB.sph();
@@ -326,6 +333,7 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
   ws.mist = nullptr;
   const auto& wB = simB.sph();
   const auto& mistB = simB.template coupling<coupling::SprayEdge>();
+  const auto& airB = simB.template coupling<window_air>();
 
   // ---- C: one-way tail, no feed
   auto gC = std::move(simB.dem());
@@ -503,6 +511,27 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
     side.set("one_way_tail_first", by_first[static_cast<int>(first_water::one_way_tail)].json());
     tw.set("exit_speed_two_way_beside_one_way_m_s", side);
   }
+  {
+    // the entrained air: its model's numbers and what it gave the grains over the window
+    io::json_object ae;
+    ae.set("model", o.air).set("free_jet_rate_kg_s_m", ao.free_jet_rate_kg_s_m()).set("tube_capacity_kg_s", ao.tube_capacity_kg_s());
+    ae.set("free_jet_over_chamber_kg_s", ao.free_jet_chamber_kg_s());
+    if (airB.drag) {
+      const auto& fa = airB.drag->field();
+      ae.set("air_mass_flow_kg_s", fa.air_mass_flow_kg_s()).set("entrainment_rate_kg_s_m", fa.entrainment_rate_kg_s_m(z_in));
+      ae.set("coflow_radius_at_inflow_mm", units::to_mm(fa.coflow_radius_m(z_in))).set("coflow_radius_at_tube_mm", units::to_mm(fa.coflow_radius_m(nz.z_tube_start_m)));
+      ae.set("inflow_speed_at_1mm_m_s", -fa.velocity_m_s(vec3(1e-3, 0, z_in)).x());
+    }
+    ae.set("impulse_on_grains_axial_N_s", static_cast<double>(airB.impulse_N_s.z())).set("impulse_on_grains_inward_N_s", static_cast<double>(airB.impulse_inward_N_s));
+    ae.set("largest_grain_acceleration_m_s2", static_cast<double>(airB.max_acceleration_m_s2));
+    // the velocity the air gave each grain (and fragment) it touched over the window: its size and
+    // its axial part
+    std::vector<double> dv, dvz;
+    for (const vec3& d : airB.dv_by_id)
+      if (d.squaredNorm() > 0) dv.push_back(d.norm()), dvz.push_back(d.z());
+    ae.set("speed_given_to_grains_m_s", to_json(describe(dv))).set("axial_speed_given_to_grains_m_s", to_json(describe(dvz)));
+    tw.set("entrained_air", ae);
+  }
   s.set("two_way", tw);
   const auto [wp, wmean] = wear_profiles(wear, static_cast<int>(tracker.bins()), nz.z_exit_m);
   // axial profile: SPH water in the window (time mean of the second half), the one-way tube beyond
@@ -549,7 +578,7 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
     fw.save(out / "first_water.csv");
   }
   const auto& ow = by_first[static_cast<int>(first_water::one_way_spinup)];
-  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um, mist " + (o.mist ? "on" : "off") + "): " + std::to_string(sa.n) +
+  return "two-way (" + o.coupling + ", dx " + io::csv_table::format(o.dx_um) + " um, mist " + (o.mist ? "on" : "off") + ", air " + o.air + "): " + std::to_string(sa.n) +
          " two-way grains (first water the SPH window's) left at " + num_text(sa.mean) + " m/s mean (class a " + num_text(sa_a.mean) + " of " +
          std::to_string(sa_a.n) + ", class b " + num_text(sa_b.mean) + " of " + std::to_string(sa_b.n) + "), ratio to the water " +
          num_text(sa.mean / water_exit) + "; " + std::to_string(ow.all.size()) + " one-way-first grains at " + num_text(describe(ow.all).mean) + "; window water " +

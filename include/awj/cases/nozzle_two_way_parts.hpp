@@ -3,11 +3,14 @@
 // first-water groups of the exit statistics, the one-way tube beyond the window, the watch above
 // the inflow, the nozzle's DEM and the step bound of the smallest feed grain.
 #pragma once
+#include "../coupling/entrained_air.hpp"
 #include "../coupling/sph_dem_drag.hpp"
 #include "../coupling/sph_dem_penalty.hpp"
 #include "../coupling/spray_edge.hpp"
 #include "../sph.hpp"
 #include "nozzle_mixing_outputs.hpp"
+
+#include <optional>
 
 namespace awj::cases::nozzle_mixing_detail {
 using Water = sph::Solver<3, sph::WendlandC2<3>, eos::Tait, sph::MolteniColagrossi2009>;
@@ -101,6 +104,40 @@ struct tube_beyond_window {
     }
   }
 };
+/// The entrained air of the window (--two-way-air, coupling::EntrainedAir): its Schiller-Naumann
+/// drag added to the grains' external force after the SPH exchange has set it (one-way: the air's
+/// momentum is not followed), and the impulse it gave them. Disabled (no field): adds nothing.
+struct window_air {
+  using Drag = coupling::PrescribedFlowDrag<coupling::EntrainedAir, coupling::SchillerNaumann1933>;
+  std::optional<Drag> drag;
+  vec3 impulse_N_s = vec3::Zero();  ///< sum of F dt over grains and steps
+  real impulse_inward_N_s = 0;      ///< its part toward the axis (radial, > 0 inward)
+  real max_acceleration_m_s2 = 0;   ///< the largest |F| / m of a grain
+  std::vector<vec3> dv_by_id;       ///< per grain id: sum of F dt / m, the velocity the air gave it
+  template <class Sim>
+  void before_step(Sim& sim, real dt) {
+    if (!drag) return;
+    auto& dem = sim.dem();
+    const auto& g = dem.grains();
+    const auto x = g.template span<field::position<3>>();
+    const auto v = g.template span<field::velocity<3>>();
+    const auto rad = g.template span<field::radius>();
+    const auto m = g.template span<field::mass>();
+    const auto id = g.template span<field::id>();
+    const auto f = dem.external_force();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const vec3 F = drag->force_on_N(x[i], v[i], rad[i]);
+      f[i] += F;
+      const auto k = static_cast<std::size_t>(id[i]);
+      if (k >= dv_by_id.size()) dv_by_id.resize(k + 1024, vec3::Zero());
+      dv_by_id[k] += F * (dt / m[i]);
+      impulse_N_s += F * dt;
+      const real r = std::hypot(x[i].x(), x[i].y());
+      if (r > 0) impulse_inward_N_s -= (F.x() * x[i].x() + F.y() * x[i].y()) / r * dt;
+      max_acceleration_m_s2 = std::max(max_acceleration_m_s2, F.norm() / m[i]);
+    }
+  }
+};
 /// Window bookkeeping of a lowered SPH inflow: the grains that come within contact reach of the
 /// jet's column above the inflow plane, where the window has no water (each grain once).
 struct above_inflow_watch {
@@ -151,6 +188,7 @@ struct two_way_options {
   double skin = 0.3;  ///< Verlet skin of the SPH lists, fraction of the support (sph::solver_options::neighbour_skin)
   bool mist = true;   ///< the jet's spray edge as droplet parcels (coupling::SprayEdge) around a thinner SPH core
   double mist_parcels_per_us = 1000;
+  std::string air = "off";  ///< the entrained air's drag on the grains in the window: "off", "confined", "free" (window_air)
 };
 
 }  // namespace awj::cases::nozzle_mixing_detail

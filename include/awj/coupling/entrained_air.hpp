@@ -1,8 +1,9 @@
 // awj/coupling/entrained_air.hpp: the air a round high-speed water jet draws along with it, as a
 // prescribed FlowField (coupling/prescribed_flow.hpp), for the drag of that air on DEM grains.
 //
-// Axis z, the jet (radius r_o, speed U, water density rho_w, mass flow m_w = rho_w U pi r_o^2)
-// enters the air (density rho_a) at z_0 and runs toward +z.
+// Axis z, the jet (radius r_o, speed U, water density rho_w, mass flow m_w = rho_w U pi r_o^2; for
+// a jet of known mass flow, r_o is the radius of the solid column at U that carries it) enters the
+// air (density rho_a) at z_0 and runs toward +z.
 //
 // Free jet. Ricou & Spalding (1961), "Measurements of entrainment by axisymmetrical turbulent
 // jets", J. Fluid Mech. 11(1) 21-32: the mass flow of a round jet grows with the distance from
@@ -57,7 +58,7 @@ struct entrained_air_options {
   real z_jet_start_m = 1e-3;   ///< z_0: where the water jet enters the air (the orifice exit)
   real z_tube_start_m = 0;     ///< z_t: focusing tube entrance (confined)
   real z_tube_exit_m = 0;      ///< z_x: focusing tube exit (confined)
-  real orifice_radius_m = 0.165e-3;
+  real jet_radius_m = 0.165e-3;  ///< r_o: the water column's radius (its mass flow is rho_w U pi r_o^2)
   real tube_radius_m = 0.51e-3;
   real jet_speed_m_s = 600;
   real water_density_kg_m3 = 998.2;
@@ -69,21 +70,21 @@ struct entrained_air_options {
   /// entrainment over the chamber (header)
   real air_mass_flow_kg_s = 0;
 
-  real water_mass_flow_kg_s() const noexcept { return water_density_kg_m3 * jet_speed_m_s * units::pi * orifice_radius_m * orifice_radius_m; }
+  real water_mass_flow_kg_s() const noexcept { return water_density_kg_m3 * jet_speed_m_s * units::pi * jet_radius_m * jet_radius_m; }
   /// e_free = K sqrt(rho_a / rho_w) m_w / d_j (Ricou & Spalding 1961).
   real free_jet_rate_kg_s_m() const noexcept {
-    return entrainment_coefficient * std::sqrt(air_density_kg_m3 / water_density_kg_m3) * water_mass_flow_kg_s() / (2 * orifice_radius_m);
+    return entrainment_coefficient * std::sqrt(air_density_kg_m3 / water_density_kg_m3) * water_mass_flow_kg_s() / (2 * jet_radius_m);
   }
   /// m_cap = rho_a U pi (R_t^2 - r_o^2): the bore around the water filled with air at the jet's speed.
   real tube_capacity_kg_s() const noexcept {
-    return air_density_kg_m3 * jet_speed_m_s * units::pi * (tube_radius_m * tube_radius_m - orifice_radius_m * orifice_radius_m);
+    return air_density_kg_m3 * jet_speed_m_s * units::pi * (tube_radius_m * tube_radius_m - jet_radius_m * jet_radius_m);
   }
   /// m_free = e_free (z_t - z_0): what the free jet draws over the chamber.
   real free_jet_chamber_kg_s() const noexcept { return free_jet_rate_kg_s_m() * (z_tube_start_m - z_jet_start_m); }
 
   void validate() const {
     require_finite("z_jet_start_m", z_jet_start_m);
-    require_positive("orifice_radius_m", orifice_radius_m);
+    require_positive("jet_radius_m", jet_radius_m);
     require_positive("jet_speed_m_s", jet_speed_m_s);
     require_positive("water_density_kg_m3", water_density_kg_m3);
     require_positive("air_density_kg_m3", air_density_kg_m3);
@@ -94,23 +95,27 @@ struct entrained_air_options {
       throw invalid_argument("z_tube_start_m", z_tube_start_m, "> z_jet_start_m = " + awj::detail::to_text(z_jet_start_m));
     if (!(z_tube_exit_m > z_tube_start_m))
       throw invalid_argument("z_tube_exit_m", z_tube_exit_m, "> z_tube_start_m = " + awj::detail::to_text(z_tube_start_m));
-    if (!(std::isfinite(tube_radius_m) && tube_radius_m > orifice_radius_m))
-      throw invalid_argument("tube_radius_m", tube_radius_m, "> orifice_radius_m = " + awj::detail::to_text(orifice_radius_m));
+    if (!(std::isfinite(tube_radius_m) && tube_radius_m > jet_radius_m))
+      throw invalid_argument("tube_radius_m", tube_radius_m, "> jet_radius_m = " + awj::detail::to_text(jet_radius_m));
     const real most = std::min(tube_capacity_kg_s(), free_jet_chamber_kg_s());
     require_in_range("air_mass_flow_kg_s", air_mass_flow_kg_s, 0.0, most);
   }
 };
 
-/// The field's options for a nozzle made by geometry::make_nozzle and a jet speed (the jet enters
-/// the air at the orifice exit, the chamber's roof); the other fields keep their defaults.
-inline entrained_air_options entrained_air_options_for(const geometry::Nozzle& nz, real jet_speed_m_s) {
+/// The field's options for a nozzle made by geometry::make_nozzle, a jet speed and the jet's water
+/// mass flow (0: the orifice's full area at the jet speed); the jet enters the air at the orifice
+/// exit, the chamber's roof, as the column of radius sqrt(m_w / (rho_w U pi)); the other fields keep
+/// their defaults.
+inline entrained_air_options entrained_air_options_for(const geometry::Nozzle& nz, real jet_speed_m_s, real water_mass_flow_kg_s = 0) {
+  require_non_negative("water_mass_flow_kg_s", water_mass_flow_kg_s);
   entrained_air_options p;
   p.z_jet_start_m = nz.z_chamber_top_m;
   p.z_tube_start_m = nz.z_tube_start_m;
   p.z_tube_exit_m = nz.z_exit_m;
-  p.orifice_radius_m = nz.params.orifice_diameter_m / 2;
   p.tube_radius_m = nz.params.tube_diameter_m / 2;
   p.jet_speed_m_s = jet_speed_m_s;
+  p.jet_radius_m = water_mass_flow_kg_s > 0 ? std::sqrt(water_mass_flow_kg_s / (p.water_density_kg_m3 * jet_speed_m_s * units::pi))
+                                            : nz.params.orifice_diameter_m / 2;
   return p;
 }
 
@@ -146,7 +151,7 @@ class EntrainedAir {
   }
   /// r_m(z), the co-flow's outer radius: r_m^2 = r_o^2 + m_e / (pi rho_a U).
   real coflow_radius_m(real z) const noexcept {
-    const real ro = p_.orifice_radius_m;
+    const real ro = p_.jet_radius_m;
     return std::sqrt(ro * ro + entrained_mass_flow_kg_s(z) / (units::pi * p_.air_density_kg_m3 * p_.jet_speed_m_s));
   }
   /// The air through the nozzle (confined; 0 for a free jet).

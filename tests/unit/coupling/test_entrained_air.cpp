@@ -190,7 +190,7 @@ TEST_CASE("coupling: entrained air - every validated parameter refuses a bad val
   const real nan_ = std::numeric_limits<real>::quiet_NaN();
   const std::vector<awj::test::bad_input> table{
       {"z_jet_start_m", "nan", "finite", opt([=](entrained_air_options& q) { q.z_jet_start_m = nan_; })},
-      {"orifice_radius_m", "0", "finite and > 0", opt([](entrained_air_options& q) { q.orifice_radius_m = 0; })},
+      {"jet_radius_m", "0", "finite and > 0", opt([](entrained_air_options& q) { q.jet_radius_m = 0; })},
       {"jet_speed_m_s", "-1", "finite and > 0", opt([](entrained_air_options& q) { q.jet_speed_m_s = -1; })},
       {"water_density_kg_m3", "0", "finite and > 0", opt([](entrained_air_options& q) { q.water_density_kg_m3 = 0; })},
       {"air_density_kg_m3", "-1.2", "finite and > 0", opt([](entrained_air_options& q) { q.air_density_kg_m3 = -1.2; })},
@@ -198,7 +198,7 @@ TEST_CASE("coupling: entrained air - every validated parameter refuses a bad val
       {"entrainment_coefficient", "-0.32", "[0, 10]", opt([](entrained_air_options& q) { q.entrainment_coefficient = -0.32; })},
       {"z_tube_start_m", "5e-04", "> z_jet_start_m = 0.001", opt([](entrained_air_options& q) { q.z_tube_start_m = 0.5e-3; })},
       {"z_tube_exit_m", "0.01", "> z_tube_start_m = 0.01445", opt([](entrained_air_options& q) { q.z_tube_exit_m = 0.01; })},
-      {"tube_radius_m", "1e-04", "> orifice_radius_m = 0.000165", opt([](entrained_air_options& q) { q.tube_radius_m = 1e-4; })},
+      {"tube_radius_m", "1e-04", "> jet_radius_m = 0.000165", opt([](entrained_air_options& q) { q.tube_radius_m = 1e-4; })},
       {"air_mass_flow_kg_s", "0.001", "[0, " + awj::detail::to_text(base.tube_capacity_kg_s()) + "]",
        opt([](entrained_air_options& q) { q.air_mass_flow_kg_s = 1e-3; })},
       {"air_mass_flow_kg_s", "-1e-06", "[0, " + awj::detail::to_text(base.tube_capacity_kg_s()) + "]",
