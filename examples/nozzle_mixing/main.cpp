@@ -109,7 +109,7 @@ int main(int argc, char** argv) try {
                               "two-way: the window's jet as an SPH core and a mist of droplet parcels carrying the one-way Gaussian spray's water outside the orifice radius, which push grains by droplet impaction both ways (coupling::SprayEdge); off: the whole jet SPH water",
                               {"on", "off"}) == "on";
   c.two_way_air = args.text("--two-way-air", "off",
-                            "two-way: the air the jet entrains (coupling::EntrainedAir, Ricou & Spalding 1961) drags the window's grains: confined (the air through the nozzle, the tube's capacity), free (the free-jet law with no tube: an upper bound), or off",
+                            "two-way: the air the jet entrains (coupling::EntrainedAir, Ricou & Spalding 1961) drags the window's grains: confined (the air through the nozzle, the tube's capacity), free (the free-jet law with no tube: an upper bound, whose pushed grains can stop the run on the DEM overlap limit), or off",
                             {"off", "confined", "free"});
   c.mist_parcels_per_us = args.number("--mist-parcels-per-us", 1000.0, "two-way, --two-way-mist on: droplet parcels emitted per us (their mass: the mist's mass flow over the rate)", 1.0, 1e6);
   // 32: the window's step is then the SPH's own (6.3 ns at 55 um) and not 4 steps of the smallest

@@ -235,6 +235,7 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
   coupling::entrained_air_options ao = coupling::entrained_air_options_for(nz, j.speed_m_s, m_w);
   ao.confined = o.air != "free";
   window_air air;
+  air.z_to_m = z_w;
   if (o.air != "off") air.drag.emplace(coupling::EntrainedAir(ao), coupling::SchillerNaumann1933{});
 
   // water sampling over the second half of the window: axial speed in 1 mm bins, and in the last
@@ -520,7 +521,8 @@ std::string run_two_way(const nozzle_mixing_case& c, const two_way_options& o, c
       const auto& fa = airB.drag->field();
       ae.set("air_mass_flow_kg_s", fa.air_mass_flow_kg_s()).set("entrainment_rate_kg_s_m", fa.entrainment_rate_kg_s_m(z_in));
       ae.set("coflow_radius_at_inflow_mm", units::to_mm(fa.coflow_radius_m(z_in))).set("coflow_radius_at_tube_mm", units::to_mm(fa.coflow_radius_m(nz.z_tube_start_m)));
-      ae.set("inflow_speed_at_1mm_m_s", -fa.velocity_m_s(vec3(1e-3, 0, z_in)).x());
+      const double inward = -fa.velocity_m_s(vec3(1e-3, 0, z_in)).x();  // toward the axis at 1 mm (0 inside the co-flow)
+      ae.set("inflow_speed_at_1mm_m_s", inward > 0 ? inward : 0.0);
     }
     ae.set("impulse_on_grains_axial_N_s", static_cast<double>(airB.impulse_N_s.z())).set("impulse_on_grains_inward_N_s", static_cast<double>(airB.impulse_inward_N_s));
     ae.set("largest_grain_acceleration_m_s2", static_cast<double>(airB.max_acceleration_m_s2));

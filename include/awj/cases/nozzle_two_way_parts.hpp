@@ -106,10 +106,13 @@ struct tube_beyond_window {
 };
 /// The entrained air of the window (--two-way-air, coupling::EntrainedAir): its Schiller-Naumann
 /// drag added to the grains' external force after the SPH exchange has set it (one-way: the air's
-/// momentum is not followed), and the impulse it gave them. Disabled (no field): adds nothing.
+/// momentum is not followed), and the impulse it gave them. Only on grains up to the window's end
+/// (beyond it, in the rest of the tube, the grains feel the one-way rung's tube water, as in the
+/// tail, which has no air). Disabled (no field): adds nothing.
 struct window_air {
   using Drag = coupling::PrescribedFlowDrag<coupling::EntrainedAir, coupling::SchillerNaumann1933>;
   std::optional<Drag> drag;
+  real z_to_m = 0;                  ///< the window's end
   vec3 impulse_N_s = vec3::Zero();  ///< sum of F dt over grains and steps
   real impulse_inward_N_s = 0;      ///< its part toward the axis (radial, > 0 inward)
   real max_acceleration_m_s2 = 0;   ///< the largest |F| / m of a grain
@@ -126,6 +129,7 @@ struct window_air {
     const auto id = g.template span<field::id>();
     const auto f = dem.external_force();
     for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(x[i].z() <= z_to_m)) continue;
       const vec3 F = drag->force_on_N(x[i], v[i], rad[i]);
       f[i] += F;
       const auto k = static_cast<std::size_t>(id[i]);

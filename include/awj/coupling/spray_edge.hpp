@@ -37,9 +37,9 @@
 //   grain's external force over the step (Delta p / dt), so the grain gains exactly what the mist
 //   and the shed water lose: momentum is conserved to round-off (tested).
 // - The parcels do not exchange momentum with the SPH core (both move at U in the inflow; a
-//   parcel entering the core is neither stopped nor absorbed) nor with air (the entrained air
-//   stream is not modelled: at the mist's edge, alpha rho_w falls below the air's 1.2 kg/m^3, so
-//   air moving toward the jet would bring grains in sooner; the window leaves it out).
+//   parcel entering the core is neither stopped nor absorbed) nor with air (at the mist's edge,
+//   alpha rho_w falls below the air's 1.2 kg/m^3; the entrained air's own drag on the grains is
+//   coupling::EntrainedAir's, an option of the nozzle's window, and the parcels do not feel it).
 // The coupling adds to the DEM's external force (place it after the SPH-DEM exchange, which
 // writes it). The parcels are indexed by a serial counting sort into cells of the largest grain
 // radius over their bounding box (no thread team per step: the window's SPH step is a few ns of

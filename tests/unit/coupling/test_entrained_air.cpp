@@ -51,7 +51,7 @@ double disc_flux(const EntrainedAir& air, double R, double z, int nr, int nphi) 
 }
 }  // namespace
 
-TEST_CASE("coupling: entrained air - a free jet draws air through every cylinder at the Ricou-Spalding rate and carries it downstream") {
+TEST_CASE("coupling: entrained air - a free jet draws air through every cylinder at the Ricou-Spalding rate and carries it downstream" * doctest::test_suite("validation")) {
   entrained_air_options p;
   p.confined = false;
   p.z_jet_start_m = 1e-3;
@@ -95,7 +95,7 @@ TEST_CASE("coupling: entrained air - a free jet draws air through every cylinder
   }
 }
 
-TEST_CASE("coupling: entrained air - the air drawn in over a confined chamber leaves through the focusing tube") {
+TEST_CASE("coupling: entrained air - the air drawn in over a confined chamber leaves through the focusing tube" * doctest::test_suite("validation")) {
   entrained_air_options p;
   p.z_jet_start_m = 1e-3, p.z_tube_start_m = 14.45e-3, p.z_tube_exit_m = 90.65e-3;  // the Table 1 nozzle's
   const double R_t = 0.51e-3;
@@ -141,7 +141,7 @@ struct fixed_force {
 };
 }  // namespace
 
-TEST_CASE("coupling: entrained air - a grain at rest in the uniform co-flow follows the Schiller-Naumann ODE") {
+TEST_CASE("coupling: entrained air - a grain at rest in the uniform co-flow follows the Schiller-Naumann ODE" * doctest::test_suite("validation")) {
   // A 180 um garnet grain at rest on the axis of a confined jet's tube, where the field is uniform
   // air at the jet speed (60 m/s: Re = 720 at rest, in Schiller & Naumann's range, falling as the
   // grain speeds up), PrescribedFlowDrag adding the air's drag to a fixed 1e-6 N along z set by the
