@@ -90,6 +90,13 @@ if(AWJ_BUILD_TESTS)
              COMMAND nozzle_mixing --quick --fidelity two-way --quiet --frames 0 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/nozzle_two_way)
     set_tests_properties("example: nozzle_mixing --quick --fidelity two-way writes its summary and prints no nan"
                          PROPERTIES LABELS "example;slow" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1 FAIL_REGULAR_EXPRESSION "[^a-z]nan[^a-z]")
+    # The same with the entrained air's drag in the window (--two-way-air confined): it must run
+    # through, say so on its line and print no "nan"
+    add_test(NAME "example: nozzle_mixing --quick --fidelity two-way --two-way-air confined runs with the air and prints no nan"
+             COMMAND nozzle_mixing --quick --fidelity two-way --two-way-air confined --quiet --frames 0 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/nozzle_two_way_air)
+    set_tests_properties("example: nozzle_mixing --quick --fidelity two-way --two-way-air confined runs with the air and prints no nan"
+                         PROPERTIES LABELS "example;slow" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1 PASS_REGULAR_EXPRESSION "mist on, air confined\\)"
+                                    FAIL_REGULAR_EXPRESSION "[^a-z]nan[^a-z]")
     # Checkpoint/restart: the quick case run whole and in two halves with a restart between
     # them writes the same outputs (docs/reliability.md). 120 us of the quick case with
     # grains fed at 100 m/s, 1 kg/min, so that wall impacts, wear and breakage happen in both
