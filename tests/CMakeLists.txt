@@ -79,13 +79,15 @@ file(GLOB _awj_areas LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOU
 # Compile order. Ninja 1.11 (Debian 12) starts the ready jobs in the order of build.ninja, which
 # follows the order of the targets and of their sources here, so a long file that comes last keeps
 # one of CI's two cores idle at the end of the build (test_threads.cpp did, in the ASan build).
-# The files below, the longest to compile (ASan build, ninja's .ninja_log), go first, longest first:
+# The files below, the longest to compile (ASan build, ninja's .ninja_log: the cases area with the
+# sanitizer scenes 170 s, coupling 126 s, DEM 97 s, with four jobs on two cores), go first, longest first:
 # their areas come first in this order, and within an area these files come before the others.
 # Every other area and file keeps the alphabetical order. The order changes nothing but the build
 # schedule (each area is still one executable, its tests and their CTest names are the same).
 set(_awj_compile_first
-  reliability/test_restart.cpp fem/test_fem_scenes.cpp threads/test_threads.cpp
-  stability/test_stability_map.cpp sph/test_solver.cpp dem/test_solver.cpp)
+  cases/test_scenes_sanitized.cpp coupling/test_sph_fem.cpp dem/test_solver.cpp
+  reliability/test_restart.cpp threads/test_threads.cpp sph/test_solver.cpp
+  fem/test_fem_scenes.cpp stability/test_stability_map.cpp)
 set(_awj_first_areas "")
 foreach(_f ${_awj_compile_first})
   get_filename_component(_a ${_f} DIRECTORY)

@@ -194,9 +194,11 @@ class Solver {
   }
   /// Walls behind the faces of a triangle mesh (normals into the wall), registered for the
   /// inside-wall detector.
-  void add_mesh_wall(const geometry::TriangleMesh& mesh)
-    requires(Dim == 3)
-  {
+  /// (A member template, so that an explicit instantiation of a 2D solver leaves it out with
+  /// every compiler: clang 14 instantiates a constrained member whose constraint fails.)
+  template <int MeshDim = Dim>
+    requires(MeshDim == 3 && MeshDim == Dim)
+  void add_mesh_wall(const geometry::TriangleMesh& mesh) {
     const auto pts = mesh_wall_points(mesh, s_.dx_m, s_.wall_layers);
     add_wall_particles(pts);
     MeshWall w{mesh, {}, s_.wall_layers * s_.dx_m};
