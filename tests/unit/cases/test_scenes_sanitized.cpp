@@ -100,6 +100,7 @@ TEST_CASE("cases: the whole stage's two rungs on tiny settings close their mass 
     const auto s = awj::io::read_json(std::filesystem::path(c.out) / "summary.json");
     const auto& b = s.at("balance");
     // the grains' mass and momentum: what the source fed = present + left (round-off, above)
+    CHECK(std::abs(b.at("grain_mass_error_kg").get<double>()) <= balance_tolerance * b.at("injected_kg").get<double>());
     CHECK(std::abs(b.at("momentum_error_relative").get<double>()) <= balance_tolerance);
     if (fidelity == "grains-and-water") {
       const auto& w = s.at("water");
